@@ -234,7 +234,7 @@ pub fn trace(
             "--backend gpu: this build has no GPU path yet; use --backend cpu".into(),
         ));
     }
-    let p: Params<f64> = scn.params_for(speed, swa);
+    let (p, profile) = trace_run(&scn, speed, swa, sample as u64);
     let swa_max = p.swa_max_rad.to_degrees();
     if !(speed.is_finite() && speed >= 0.0) {
         return Err(CliError::Input(format!(
@@ -246,16 +246,6 @@ pub fn trace(
             "--swa: {swa}° is beyond the vehicle's maximum steering-wheel angle {swa_max}°"
         )));
     }
-    let cells = grid::cells(&scn.speeds_mps, &scn.swa_deg);
-    let cell_index = cells
-        .iter()
-        .find(|c| c.speed_mps == speed && c.swa_deg == swa)
-        .map(|c| c.index);
-    let profile = scn.road.as_ref().map(|spec| {
-        // On the grid: the same road as that cell's run in `rollsweep run`.
-        let idx = cell_index.unwrap_or(usize::MAX);
-        generate(spec, grid::road_seed(scn.seed, idx, sample))
-    });
     let road = match &profile {
         Some(r) => RoadView {
             left: &r.left,
@@ -274,6 +264,48 @@ pub fn trace(
     }
     eprintln!("rollsweep: {}", describe(&outcome));
     Ok(ExitCode::SUCCESS)
+}
+
+/// The parameters and road `trace` runs: on the grid, exactly run (cell, `sample`) of
+/// `rollsweep run` (its sampled parameters and its road; with further grid axes, the first cell
+/// at this speed and angle, said on stderr); off the grid, the nominal vehicle on the road of no
+/// cell.
+fn trace_run(
+    scn: &Scenario,
+    speed: f64,
+    swa: f64,
+    sample: u64,
+) -> (Params<f64>, Option<crate::model::road::RoadProfile>) {
+    if let Ok(plan) = Plan::new(scn, scn.samples.max(sample + 1), scn.seed) {
+        if let Some(c) = (0..plan.cells()).find(|c| {
+            let v = plan.cell(*c);
+            v.speed_mps == speed && v.swa_deg == swa
+        }) {
+            let run = plan.run(c, sample);
+            if !scn.axes.is_empty() {
+                let v = plan.cell(c);
+                let axes: Vec<String> = plan
+                    .axis_columns()
+                    .iter()
+                    .zip(&v.axes)
+                    .map(|(n, x)| format!("{n} = {x}"))
+                    .collect();
+                eprintln!("rollsweep: cell {c} ({}), sample {sample}", axes.join(", "));
+            }
+            let road = run.road.map(|spec| {
+                generate(
+                    &spec,
+                    grid::road_seed(scn.seed, c as usize, sample as usize),
+                )
+            });
+            return (run.params, road);
+        }
+    }
+    let road = scn
+        .road
+        .as_ref()
+        .map(|spec| generate(spec, grid::road_seed(scn.seed, usize::MAX, sample as usize)));
+    (scn.params_for(speed, swa), road)
 }
 
 /// One-line account of an outcome.

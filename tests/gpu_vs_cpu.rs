@@ -22,260 +22,30 @@ mod common;
 #[path = "common/gpu_cases.rs"]
 mod gpu_cases;
 
-use std::io::Write;
-use std::sync::OnceLock;
-
-use rollsweep::backend::cpu::Cpu;
-use rollsweep::backend::gpu::{describe, Gpu, GpuOptions, BYTES_PER_VEHICLE};
-use rollsweep::backend::{Backend, Batch, Job, Precision};
+use rollsweep::backend::gpu::{Gpu, GpuOptions, BYTES_PER_VEHICLE};
+use rollsweep::backend::{Batch, Job};
 use rollsweep::model::contact::RoadView;
 use rollsweep::model::params::maneuver_kind;
 use rollsweep::model::road::{generate, RoadClass, RoadSpec};
-use rollsweep::model::run::{trace, Outcome};
+use rollsweep::model::run::trace;
 
-/// The process's GPU backend (built once: compiling the kernel takes seconds on lavapipe), or
-/// why there is none.
-fn gpu() -> Option<&'static Gpu> {
-    static GPU: OnceLock<Result<Gpu, String>> = OnceLock::new();
-    let g = GPU.get_or_init(|| {
-        // wgpu's Vulkan loader wants a private runtime dir; CI containers often have none.
-        if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-            let dir = std::env::temp_dir().join(format!("rollsweep-xdg-{}", std::process::id()));
-            std::fs::create_dir_all(&dir).unwrap();
-            use std::os::unix::fs::PermissionsExt;
-            std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700)).unwrap();
-            std::env::set_var("XDG_RUNTIME_DIR", &dir);
-        }
-        let gpu = Gpu::new(GpuOptions::default()).map_err(|e| e.to_string())?;
-        // Straight to stderr, past the test harness's capture, so the CI log always shows it.
-        let _ = writeln!(
-            std::io::stderr(),
-            "GPU tests run on: {}",
-            describe(gpu.adapter_info())
-        );
-        Ok(gpu)
-    });
-    match g {
-        Ok(g) => Some(g),
-        Err(reason) => {
-            if std::env::var_os("ROLLSWEEP_REQUIRE_GPU").is_some_and(|v| v != "0") {
-                panic!("ROLLSWEEP_REQUIRE_GPU is set but there is no adapter: {reason}");
-            }
-            let _ = writeln!(std::io::stderr(), "SKIPPED: no adapter: {reason}");
-            None
-        }
-    }
-}
-
-/// `|x − y| ≤ max(1e-3·|x|, 1e-4)`.
-fn close(x: f64, y: f64) -> bool {
-    (x - y).abs() <= (1e-3 * x.abs()).max(1e-4)
-}
-
-/// Relative difference (for the report).
-fn rel(x: f64, y: f64) -> f64 {
-    (x - y).abs() / x.abs().max(1e-12)
-}
-
-fn near_threshold(base: &Outcome, lo: &Outcome, hi: &Outcome) -> bool {
-    [lo, hi]
-        .iter()
-        .any(|o| o.rollover != base.rollover || o.lift_off_s.is_some() != base.lift_off_s.is_some())
-}
+// The backend can be shared between threads (one device per process).
+const _: fn() = || {
+    fn send_sync<T: Send + Sync>() {}
+    send_sync::<Gpu>();
+};
 
 #[test]
 fn gpu_matches_cpu_f32_and_f64_on_the_case_set() {
-    let Some(gpu) = gpu() else { return };
+    let Some(gpu) = gpu_cases::gpu() else { return };
     let (batch, cases) = gpu_cases::cases();
-    let n = batch.jobs.len();
-    assert!(n >= 256, "only {n} cases");
-
-    let t0 = std::time::Instant::now();
-    let g = gpu.try_run(&batch).expect("GPU run");
-    let t_gpu = t0.elapsed();
-    let c32 = Cpu {
-        precision: Precision::F32,
-    }
-    .run(&batch);
-    let c64 = Cpu {
-        precision: Precision::F64,
-    }
-    .run(&batch);
-    let lo = Cpu {
-        precision: Precision::F64,
-    }
-    .run(&gpu_cases::scaled(&batch, &cases, 0.98));
-    let hi = Cpu {
-        precision: Precision::F64,
-    }
-    .run(&gpu_cases::scaled(&batch, &cases, 1.02));
-    // The CPU-f32 reference with one input moved by one f32 ulp: initial speed up and down, drive
-    // (steering amplitude or launch roll rate) up and down.
-    let ulp_runs: Vec<Vec<Outcome>> = [(true, 1i32), (true, -1), (false, 1), (false, -1)]
-        .into_iter()
-        .map(|(speed, d)| {
-            let mut b = batch.clone();
-            for (j, case) in b.jobs.iter_mut().zip(&cases) {
-                let x = if speed {
-                    &mut j.params.init_speed_mps
-                } else {
-                    match case.drive {
-                        gpu_cases::Drive::Steering => &mut j.params.swa_amplitude_rad,
-                        gpu_cases::Drive::RollRate => &mut j.params.init_roll_rate_rps,
-                        gpu_cases::Drive::LateralSpeed => &mut j.params.init_lateral_speed_mps,
-                    }
-                };
-                *x = f32::from_bits(((*x as f32).to_bits() as i32 + d) as u32) as f64;
-            }
-            Cpu {
-                precision: Precision::F32,
-            }
-            .run(&b)
-        })
-        .collect();
-    eprintln!("{n} runs on {} in {t_gpu:.2?}", gpu.device());
-
-    let mut failures = Vec::new();
-    let (mut near_n, mut rolled, mut lifted, mut sensitive_n) = (0, 0, 0, 0);
-    let mut worst_sensitive = 0.0f64;
-    let mut worst = [(0.0f64, 0usize); 3];
-    let (mut agree, mut disagree_near, mut disagree_far) = (0usize, 0usize, 0usize);
-    let mut worst_dt = [0.0f64; 4];
-    for i in 0..n {
-        let (go, fo, ro) = (&g[i], &c32[i], &c64[i]);
-        let dt = batch.jobs[i].params.dt_s;
-        let label = &cases[i].label;
-        let near = near_threshold(ro, &lo[i], &hi[i]);
-        near_n += near as usize;
-        rolled += ro.rollover as usize;
-        lifted += ro.lift_off_s.is_some() as usize;
-        assert_eq!(go.status, 0, "{label}: GPU run not finite");
-        // Verdicts against the f64 truth.
-        if go.rollover == ro.rollover {
-            agree += 1;
-        } else if near {
-            disagree_near += 1;
-            eprintln!(
-                "near-threshold disagreement: {label}: GPU {} CPU-f32 {} CPU-f64 {} (x0.98 {}, x1.02 {})",
-                go.rollover, fo.rollover, ro.rollover, lo[i].rollover, hi[i].rollover
-            );
-        } else {
-            disagree_far += 1;
-            failures.push(format!(
-                "{label}: rollover GPU {} vs CPU-f64 {} and not near a threshold",
-                go.rollover, ro.rollover
-            ));
-        }
-        if near {
-            continue;
-        }
-        // The spread of each maximum under the one-ulp input changes.
-        let spread = |f: fn(&Outcome) -> f64| {
-            ulp_runs
-                .iter()
-                .map(|r| (f(&r[i]) - f(fo)).abs())
-                .fold(0.0, f64::max)
-        };
-        let spreads = [
-            spread(|o| o.ltr_max),
-            spread(|o| o.roll_max_deg),
-            spread(|o| o.ay_max_mps2),
-        ];
-        let sensitive = [fo.ltr_max, fo.roll_max_deg, fo.ay_max_mps2]
-            .iter()
-            .zip(&spreads)
-            .any(|(x, s)| !close(*x, x + s));
-        sensitive_n += sensitive as usize;
-        // Maxima against the f32 twin.
-        for (k, (name, x, y)) in [
-            ("ltr_max", fo.ltr_max, go.ltr_max),
-            ("roll_max_deg", fo.roll_max_deg, go.roll_max_deg),
-            ("ay_max_mps2", fo.ay_max_mps2, go.ay_max_mps2),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            if sensitive {
-                // Rounding-sensitive: the GPU must stay within three times the CPU's own spread.
-                worst_sensitive = worst_sensitive.max((x - y).abs() / spreads[k].max(1e-12));
-                if (x - y).abs() > 3.0 * spreads[k] && !close(x, y) {
-                    failures.push(format!(
-                        "{label}: {name} CPU-f32 {x} vs GPU {y}, beyond 3x the CPU's one-ulp \
-                         spread {}",
-                        spreads[k]
-                    ));
-                }
-                continue;
-            }
-            if rel(x, y) > worst[k].0 {
-                worst[k] = (rel(x, y), i);
-            }
-            if !close(x, y) {
-                failures.push(format!("{label}: {name} CPU-f32 {x} vs GPU {y}"));
-            }
-        }
-        // Event times, within two time steps, against both CPU paths.
-        for (k, (name, a, b)) in [
-            ("lift-off vs f32", fo.lift_off_s, go.lift_off_s),
-            ("rollover vs f32", fo.rollover_s, go.rollover_s),
-            ("lift-off vs f64", ro.lift_off_s, go.lift_off_s),
-            ("rollover vs f64", ro.rollover_s, go.rollover_s),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            if let (Some(a), Some(b)) = (a, b) {
-                worst_dt[k] = worst_dt[k].max((a - b).abs() / dt);
-                if (a - b).abs() > 2.0 * dt + 1e-9 {
-                    failures.push(format!("{label}: {name}: CPU {a} s vs GPU {b} s"));
-                }
-            }
-        }
-    }
-    eprintln!(
-        "cases: {n} ({lifted} lift off, {rolled} roll over in f64), {near_n} near a threshold, \
-         {sensitive_n} more with rounding-sensitive maxima"
-    );
-    eprintln!(
-        "rollover verdicts GPU vs CPU-f64: {agree}/{n} equal ({:.2} %), {disagree_near} differ \
-         near a threshold, {disagree_far} elsewhere",
-        100.0 * agree as f64 / n as f64
-    );
-    for (k, name) in ["ltr_max", "roll_max_deg", "ay_max_mps2"]
-        .iter()
-        .enumerate()
-    {
-        eprintln!(
-            "largest relative GPU vs CPU-f32 difference of {name}: {:.2e} ({})",
-            worst[k].0, cases[worst[k].1].label
-        );
-    }
-    eprintln!(
-        "rounding-sensitive runs: largest GPU vs CPU-f32 difference {worst_sensitive:.2} times \
-         the CPU's own one-ulp spread"
-    );
-    eprintln!(
-        "largest event-time differences, in time steps: lift-off {:.1} / rollover {:.1} vs f32, \
-         lift-off {:.1} / rollover {:.1} vs f64",
-        worst_dt[0], worst_dt[1], worst_dt[2], worst_dt[3]
-    );
-    for f in &failures {
-        eprintln!("FAIL {f}");
-    }
+    assert!(batch.jobs.len() >= 256, "only {} cases", batch.jobs.len());
+    let a = gpu_cases::compare(gpu, &batch, &cases, "case set");
     assert!(
-        rolled > 0 && rolled < n,
+        a.rolled > 0 && a.rolled < a.runs,
         "the cases must mix rollovers and non-rollovers"
     );
-    assert!(
-        agree as f64 >= 0.995 * n as f64,
-        "rollover verdicts agree on only {agree} of {n} runs"
-    );
-    assert!(
-        failures.is_empty(),
-        "{} failures:\n{}",
-        failures.len(),
-        failures.join("\n")
-    );
+    gpu_cases::assert_agreement(&a, "case set");
 }
 
 /// Cases with roads and a followed rollover for the chunking tests (short).
@@ -291,14 +61,14 @@ fn chunk_batch() -> Batch {
 
 #[test]
 fn chunked_runs_equal_the_unchunked_run_bit_for_bit() {
-    let Some(gpu) = gpu() else { return };
+    let Some(gpu) = gpu_cases::gpu() else { return };
     let batch = chunk_batch();
     let whole = gpu.run_states(&batch).expect("unchunked GPU run");
     let road_bytes = 8 * batch.roads.iter().map(|r| r.left.len()).max().unwrap_or(0) as u64;
     for (budget, k) in [
         (3 * (BYTES_PER_VEHICLE + road_bytes), 37),
         (BYTES_PER_VEHICLE + road_bytes, 250),
-        (u64::MAX, 1),
+        (u64::MAX, 7),
         // Far beyond lavapipe's per-dispatch loop limit: dispatches end early, steps are redone.
         (u64::MAX, 100_000),
     ] {
@@ -325,7 +95,7 @@ fn chunked_runs_equal_the_unchunked_run_bit_for_bit() {
 
 #[test]
 fn a_job_larger_than_the_budget_is_an_error_not_a_wrong_number() {
-    let Some(gpu) = gpu() else { return };
+    let Some(gpu) = gpu_cases::gpu() else { return };
     let batch = chunk_batch();
     let opts = GpuOptions {
         memory_budget_bytes: BYTES_PER_VEHICLE / 2,
@@ -337,7 +107,7 @@ fn a_job_larger_than_the_budget_is_an_error_not_a_wrong_number() {
 
 #[test]
 fn gpu_trace_is_the_kernels_own_history_and_matches_the_cpu_f32_trace() {
-    let Some(gpu) = gpu() else { return };
+    let Some(gpu) = gpu_cases::gpu() else { return };
     let road = generate(&RoadSpec::new(RoadClass::C, 204.8, 0.1), 7);
     for (follow, every) in [(false, 10), (true, 7)] {
         let mut p = common::car();

@@ -199,3 +199,36 @@ fn adding_a_sampled_parameter_leaves_the_others_draws_unchanged() {
         }
     }
 }
+
+#[test]
+fn trace_of_a_sample_is_that_run_of_the_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let scn = write(dir.path(), "mc.toml", &mc_scenario());
+    let out = dir.path().join("o");
+    ok(&run(&scn, &out, &[], &[]));
+    let (h, rows) = csv(&String::from_utf8(bytes(&out.join("runs.csv"))).unwrap());
+    // Cell 6 is 20 m/s, 180°, friction 0.8 (the first cell at that speed and angle); sample 2.
+    let r = &rows[6 * 3 + 2];
+    assert_eq!((r[0].as_str(), r[1].as_str()), ("6", "2"));
+    let t = rollsweep(
+        &[
+            "trace",
+            scn.to_str().unwrap(),
+            "--speed",
+            "20",
+            "--swa",
+            "180",
+            "--sample",
+            "2",
+            "--out",
+            dir.path().join("t.csv").to_str().unwrap(),
+        ],
+        &[],
+    );
+    let err = ok(&t);
+    let ltr: f64 = r[col(&h, "ltr_max")].parse().unwrap();
+    let roll: f64 = r[col(&h, "roll_max_deg")].parse().unwrap();
+    let want = format!("max |LTR| {ltr:.3}, max roll {roll:.1}°");
+    assert!(err.contains(&want), "trace says {err}, the sweep {want}");
+    assert!(err.contains("cell 6"), "{err}");
+}

@@ -1,0 +1,119 @@
+//! CPU ≈ GPU on every bundled scenario (issue 3): 256 runs of each file in `scenarios/`, with the
+//! rules of `tests/gpu_vs_cpu.rs` (tolerance, near-threshold and rounding-sensitive runs).
+//!
+//! The runs spread over the scenario's grid (16 speeds × 16 steering-wheel angles between its
+//! smallest and largest), or, for a single-cell scenario (the curb trip, the jeep launch), over
+//! its drive (lateral speed, launch roll rate) from 0.5 to 1.5 times the file's value. To keep the
+//! test short on lavapipe, a steering input that starts later than 0.5 s is moved to 0.5 s (the
+//! end time with it) and every run is cut at 4 s; roads are four realizations of the scenario's.
+
+mod common;
+#[path = "common/gpu_cases.rs"]
+mod gpu_cases;
+
+use std::path::Path;
+
+use gpu_cases::{Case, Drive};
+use rollsweep::backend::{Batch, Job};
+use rollsweep::model::params::{maneuver_kind, Params};
+use rollsweep::model::road::generate;
+
+const RUNS: usize = 256;
+const T_CAP_S: f64 = 4.0;
+
+fn shortened(mut p: Params<f64>) -> Params<f64> {
+    if p.steer_start_s > 0.5 {
+        let shift = p.steer_start_s - 0.5;
+        p.steer_start_s -= shift;
+        p.t_end_s -= shift;
+    }
+    p.t_end_s = p.t_end_s.min(T_CAP_S);
+    p
+}
+
+fn spread(lo: f64, hi: f64, k: usize, n: usize) -> f64 {
+    lo + (hi - lo) * k as f64 / (n - 1) as f64
+}
+
+/// The batch of one scenario file.
+fn scenario_batch(path: &Path) -> (Batch, Vec<Case>) {
+    let sc = rollsweep::scenario::load(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let roads: Vec<_> = match &sc.road {
+        Some(spec) => (0..4).map(|k| generate(spec, sc.seed + 17 * k)).collect(),
+        None => Vec::new(),
+    };
+    let road_of = |k: usize| (!roads.is_empty()).then(|| k % roads.len());
+    let t = &sc.template;
+    let steered = t.maneuver_kind as u32 != maneuver_kind::NONE;
+    let drive = if steered {
+        Drive::Steering
+    } else if t.init_roll_rate_rps != 0.0 {
+        Drive::RollRate
+    } else {
+        Drive::LateralSpeed
+    };
+    let (u_lo, u_hi) = min_max(&sc.speeds_mps);
+    let (a_lo, a_hi) = min_max(&sc.swa_deg);
+    let mut jobs = Vec::with_capacity(RUNS);
+    let mut cases = Vec::with_capacity(RUNS);
+    let single_cell = u_lo == u_hi && a_lo == a_hi;
+    for k in 0..RUNS {
+        let (p, label) = if single_cell {
+            let f = spread(0.5, 1.5, k, RUNS);
+            let mut p = sc.params_for(u_lo, a_lo);
+            match drive {
+                Drive::RollRate => p.init_roll_rate_rps *= f,
+                Drive::LateralSpeed => p.init_lateral_speed_mps *= f,
+                Drive::Steering => p.swa_amplitude_rad *= f,
+            }
+            (p, format!("{} drive x{f:.3}", sc.name))
+        } else {
+            let (i, j) = (k / 16, k % 16);
+            let u = spread(u_lo, u_hi, i, 16);
+            let a = spread(a_lo, a_hi, j, 16);
+            (
+                sc.params_for(u, a),
+                format!("{} {u:.2} m/s {a:.1}°", sc.name),
+            )
+        };
+        jobs.push(Job {
+            params: shortened(p),
+            road: road_of(k),
+        });
+        cases.push(Case { label, drive });
+    }
+    (Batch { jobs, roads }, cases)
+}
+
+fn min_max(v: &[f64]) -> (f64, f64) {
+    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    (lo, hi)
+}
+
+#[test]
+fn gpu_matches_cpu_on_every_bundled_scenario() {
+    let Some(gpu) = gpu_cases::gpu() else { return };
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    assert!(!files.is_empty(), "no scenarios in {}", dir.display());
+    let mut bad = Vec::new();
+    for path in &files {
+        let (batch, cases) = scenario_batch(path);
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let a = gpu_cases::compare(gpu, &batch, &cases, &name);
+        if a.verdicts_equal as f64 >= 0.995 * a.runs as f64 && a.failures.is_empty() {
+            continue;
+        }
+        bad.push(name);
+    }
+    assert!(
+        bad.is_empty(),
+        "GPU and CPU disagree on {bad:?} (details above)"
+    );
+}
