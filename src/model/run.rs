@@ -4,7 +4,7 @@
 use crate::model::contact::RoadView;
 use crate::model::params::Params;
 use crate::model::state::{phase, slot, status, State};
-use crate::model::step::{body_roll, initial_state, roll_rate, step};
+use crate::model::step::{body_roll, initial_state_on_road, roll_rate, step};
 use crate::model::Real;
 
 /// Per-run outcomes (SPEC §2.4). Times are `None` when the event never happened.
@@ -96,7 +96,7 @@ pub fn finished<R: Real>(p: &Params<R>, st: &State<R>) -> bool {
 
 /// Runs one vehicle to the end and returns its outcome.
 pub fn run_one<R: Real>(p: &Params<R>, road: &RoadView<R>) -> Outcome {
-    let mut st = initial_state(p);
+    let mut st = initial_state_on_road(p, road);
     for _ in 0..step_count(p) {
         step(p, road, &mut st);
         if finished(p, &st) {
@@ -126,7 +126,7 @@ pub struct TraceRow {
 /// Runs one vehicle and records every `every`-th step (the quantities of the start-of-step
 /// evaluation, so each row is consistent with itself), plus the final outcome.
 pub fn trace<R: Real>(p: &Params<R>, road: &RoadView<R>, every: usize) -> (Vec<TraceRow>, Outcome) {
-    let mut st = initial_state(p);
+    let mut st = initial_state_on_road(p, road);
     let mut rows = Vec::new();
     let n = p.axle_count();
     let every = every.max(1);

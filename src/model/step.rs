@@ -48,6 +48,16 @@ pub fn initial_state<R: Real>(p: &Params<R>) -> State<R> {
     st
 }
 
+/// The initial state of a run on its road: [`initial_state`], then — in road contact on a road
+/// profile — the vertical configuration moved to static equilibrium on the heights under the tires
+/// at t = 0 ([`crate::model::settle`]). On a flat road this is [`initial_state`] exactly. Every
+/// backend starts a run from this state (the GPU host computes it too).
+pub fn initial_state_on_road<R: Real>(p: &Params<R>, road: &RoadView<R>) -> State<R> {
+    let mut st = initial_state(p);
+    crate::model::settle::settle_on_road(p, road, &mut st);
+    st
+}
+
 /// Rigid-body view of the phase-1 configuration about the outer contact line `P` of pivot side
 /// `s`. Lateral positions are relative to the link line, heights absolute.
 #[derive(Clone, Copy, Debug)]

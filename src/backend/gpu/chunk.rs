@@ -9,10 +9,12 @@ use std::collections::{HashMap, HashSet};
 use std::ops::Range;
 
 use crate::backend::{Batch, Job};
+use crate::model::contact::RoadView;
 use crate::model::params::Params;
 use crate::model::run::step_count;
 use crate::model::state::State;
-use crate::model::step::initial_state;
+use crate::model::step::initial_state_on_road;
+use rayon::prelude::*;
 
 use super::error::GpuError;
 use super::layout::{Counter, RoadEntry};
@@ -118,7 +120,8 @@ pub fn plan(
 pub struct Packed {
     /// f32 parameters (`Params::cast`, as the CPU's f32 path).
     pub params: Vec<Params<f32>>,
-    /// Initial states (`model::step::initial_state` of the f32 parameters).
+    /// Initial states (`model::step::initial_state_on_road` of the f32 parameters and heights, as
+    /// the CPU's f32 path starts).
     pub states: Vec<State<f32>>,
     /// Step counters (`total` = `model::run::step_count`).
     pub counters: Vec<Counter>,
@@ -179,7 +182,27 @@ pub fn pack(batch: &Batch, idx: &[usize]) -> Result<Packed, GpuError> {
         heights.push(0.0);
     }
     let params: Vec<Params<f32>> = jobs.iter().map(|j| j.params.cast::<f32>()).collect();
-    let states = params.iter().map(initial_state).collect();
+    // The CPU's f32 start: static equilibrium on the f32 heights under the tires at t = 0.
+    let states = params
+        .par_iter()
+        .zip(&table)
+        .map(|(p, e)| {
+            if e.len == 0 {
+                return initial_state_on_road(p, &RoadView::flat());
+            }
+            let (l, r, n) = (
+                e.offset_left as usize,
+                e.offset_right as usize,
+                e.len as usize,
+            );
+            let road = RoadView {
+                left: &heights[l..l + n],
+                right: &heights[r..r + n],
+                dx: e.dx,
+            };
+            initial_state_on_road(p, &road)
+        })
+        .collect();
     let counters = params
         .iter()
         .map(|p| Counter {
