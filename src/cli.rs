@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use crate::backend::cpu::Cpu;
+use crate::backend::gpu::{self, Gpu, GpuOptions};
 use crate::backend::Backend;
 use crate::model::contact::RoadView;
 use crate::model::params::Params;
@@ -59,17 +60,86 @@ fn load(path: &Path) -> Result<Scenario, CliError> {
     scenario::load(path).map_err(|e| CliError::Input(e.to_string()))
 }
 
-/// The backend a choice resolves to, with the message saying which it took.
-fn pick_backend(choice: BackendChoice) -> Result<(Box<dyn Backend + Sync>, String), CliError> {
+/// GPU tuning flags (`--gpu-memory-mib`, `--steps-per-dispatch`); neither changes any result.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GpuFlags {
+    /// Device memory one chunk of a batch may use, MiB (default 256).
+    pub memory_mib: Option<u64>,
+    /// RK4 steps each vehicle runs per dispatch (default 500).
+    pub steps_per_dispatch: Option<u32>,
+}
+
+impl GpuFlags {
+    fn options(self) -> Result<GpuOptions, CliError> {
+        let mut o = GpuOptions::default();
+        if let Some(m) = self.memory_mib {
+            if m == 0 {
+                return Err(CliError::Input(
+                    "--gpu-memory-mib: must be at least 1".into(),
+                ));
+            }
+            o.memory_budget_bytes = m.saturating_mul(1 << 20);
+        }
+        if let Some(k) = self.steps_per_dispatch {
+            if k == 0 {
+                return Err(CliError::Input(
+                    "--steps-per-dispatch: must be at least 1".into(),
+                ));
+            }
+            o.steps_per_dispatch = k;
+        }
+        Ok(o)
+    }
+}
+
+/// The backend a `--backend` choice resolved to.
+pub enum Picked {
+    Cpu(Cpu),
+    Gpu(Box<Gpu>),
+}
+
+impl Picked {
+    /// As a [`Backend`].
+    pub fn backend(&self) -> &(dyn Backend + Sync) {
+        match self {
+            Picked::Cpu(c) => c,
+            Picked::Gpu(g) => g.as_ref(),
+        }
+    }
+}
+
+/// Resolves `--backend`: `cpu` → the CPU path (f64); `gpu` → the wgpu device (a hardware GPU,
+/// else a software Vulkan adapter such as lavapipe; `WGPU_BACKEND`, `WGPU_ADAPTER_NAME`
+/// respected), bad input with wgpu's reason and the fix when there is none; `auto` → the GPU if
+/// there is one, else the CPU. Returns the backend and a line saying which it took and why.
+pub fn pick_backend(choice: BackendChoice, flags: GpuFlags) -> Result<(Picked, String), CliError> {
+    let options = flags.options()?;
+    let cpu = || Picked::Cpu(Cpu::default());
     match choice {
-        BackendChoice::Cpu => Ok((Box::new(Cpu::default()), "backend: cpu".into())),
-        BackendChoice::Auto => Ok((
-            Box::new(Cpu::default()),
-            "backend: auto → cpu (this build has no GPU path yet)".into(),
-        )),
-        BackendChoice::Gpu => Err(CliError::Input(
-            "--backend gpu: this build has no GPU path yet; use --backend cpu".into(),
-        )),
+        BackendChoice::Cpu => Ok((cpu(), "backend: cpu".into())),
+        BackendChoice::Gpu => match Gpu::new(options) {
+            Ok(g) => {
+                let line = format!("backend: gpu, adapter {}", gpu::describe(g.adapter_info()));
+                Ok((Picked::Gpu(Box::new(g)), line))
+            }
+            Err(e) => Err(CliError::Input(format!("--backend gpu: {e}"))),
+        },
+        BackendChoice::Auto => match Gpu::new(options) {
+            Ok(g) => {
+                let info = g.adapter_info();
+                let line = format!(
+                    "backend: auto → gpu, adapter {}{}",
+                    gpu::describe(info),
+                    if gpu::is_software(info) {
+                        " (software Vulkan: no hardware GPU adapter found)"
+                    } else {
+                        ""
+                    }
+                );
+                Ok((Picked::Gpu(Box::new(g)), line))
+            }
+            Err(e) => Ok((cpu(), format!("backend: auto → cpu, because {e}"))),
+        },
     }
 }
 
@@ -100,6 +170,8 @@ pub struct RunOptions {
     pub chunk_runs: Option<u64>,
     /// `--resume`: continue from `OUT/.rollsweep-partial`.
     pub resume: bool,
+    /// GPU tuning.
+    pub gpu: GpuFlags,
 }
 
 /// Environment variable of the interrupt test hook: stop as if signalled after this many chunks.
@@ -138,9 +210,10 @@ pub fn run(o: &RunOptions) -> Result<ExitCode, CliError> {
             CliError::Input(format!("{STOP_AFTER_CHUNKS_ENV}={v}: not a whole number"))
         })?),
     };
-    let (backend, msg) = pick_backend(o.backend)?;
+    let (picked, msg) = pick_backend(o.backend, o.gpu)?;
+    let backend = picked.backend();
     if !o.quiet {
-        eprintln!("rollsweep: {msg} ({})", backend.device());
+        eprintln!("rollsweep: {msg}; device {}", backend.device());
         match source {
             ShardSource::Slurm => eprintln!(
                 "rollsweep: shard {shard} from SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT"
@@ -162,7 +235,7 @@ pub fn run(o: &RunOptions) -> Result<ExitCode, CliError> {
         stop_after_chunks,
         setup_s: t0.elapsed().as_secs_f64(),
     };
-    let summary = match execute::execute(&plan, backend.as_ref(), &opts) {
+    let summary = match execute::execute(&plan, backend, &opts) {
         Ok(s) => s,
         Err(SweepError::Interrupted(m)) => {
             eprintln!("rollsweep: {m}");
@@ -229,11 +302,6 @@ pub fn trace(
     plot: Option<&Path>,
 ) -> Result<ExitCode, CliError> {
     let scn = load(path)?;
-    if backend == BackendChoice::Gpu {
-        return Err(CliError::Input(
-            "--backend gpu: this build has no GPU path yet; use --backend cpu".into(),
-        ));
-    }
     let (p, profile) = trace_run(&scn, speed, swa, sample as u64);
     let swa_max = p.swa_max_rad.to_degrees();
     if !(speed.is_finite() && speed >= 0.0) {
@@ -255,7 +323,19 @@ pub fn trace(
         None => RoadView::flat(),
     };
     let every = every.unwrap_or(((0.01_f64 / p.dt_s).round() as usize).max(1));
-    let (rows, outcome) = run_trace(&p, &road, every);
+    let (picked, msg) = pick_backend(backend, GpuFlags::default())?;
+    eprintln!("rollsweep: {msg}");
+    let (rows, outcome) = match &picked {
+        Picked::Cpu(_) => run_trace(&p, &road, every),
+        // The kernel's own history (f32), not a CPU replay.
+        Picked::Gpu(g) => {
+            let (mut rows, o) = g
+                .trace(&p, profile.as_ref(), every)
+                .map_err(|e| CliError::Failed(format!("trace on the GPU failed: {e}")))?;
+            rows.iter_mut().for_each(shortest_f32);
+            (rows, o)
+        }
+    };
     let text = csv_out::trace_table(&rows, p.axle_count());
     emit(out, &text)?;
     if let Some(f) = plot {
@@ -264,6 +344,26 @@ pub fn trace(
     }
     eprintln!("rollsweep: {}", describe(&outcome));
     Ok(ExitCode::SUCCESS)
+}
+
+/// A trace row of f32 numbers printed as f32s: each value replaced by the f64 with its shortest
+/// f32 decimal form (`0.01`, not `0.010000000707805157`).
+fn shortest_f32(r: &mut crate::model::run::TraceRow) {
+    let w = |x: &mut f64| *x = (*x as f32).to_string().parse().unwrap_or(*x);
+    for x in [
+        &mut r.t_s,
+        &mut r.speed_mps,
+        &mut r.swa_deg,
+        &mut r.ay_mps2,
+        &mut r.yaw_rate_rps,
+        &mut r.roll_deg,
+        &mut r.roll_rate_dps,
+        &mut r.ltr,
+        &mut r.boundary_margin,
+    ] {
+        w(x);
+    }
+    r.fz_n.iter_mut().for_each(w);
 }
 
 /// The parameters and road `trace` runs: on the grid, exactly run (cell, `sample`) of
@@ -436,5 +536,141 @@ pub fn road(
         );
     }
     emit(out, &s)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Options of `rollsweep validate`.
+#[derive(Clone, Debug)]
+pub struct ValidateOptions {
+    pub scenario: PathBuf,
+    pub backend: BackendChoice,
+    /// Runs per cell (default 1).
+    pub samples: Option<usize>,
+    pub seed: Option<u64>,
+    pub gpu: GpuFlags,
+}
+
+/// `rollsweep validate SCENARIO`: every cell × `samples` of the scenario on the chosen backend and
+/// on the CPU in f32 and f64 (`validate::compare`); prints the agreement on stdout. Exit 0 within
+/// tolerance, 1 not.
+pub fn validate(o: &ValidateOptions) -> Result<ExitCode, CliError> {
+    let scn = load(&o.scenario)?;
+    let samples = match o.samples {
+        Some(0) => return Err(CliError::Input("--samples: must be at least 1".into())),
+        Some(n) => n as u64,
+        None => 1,
+    };
+    let seed = o.seed.unwrap_or(scn.seed);
+    let plan = Plan::new(&scn, samples, seed).map_err(CliError::Input)?;
+    plan.validate()
+        .map_err(|e| CliError::Input(format!("{}: {e}", o.scenario.display())))?;
+    let (picked, msg) = pick_backend(o.backend, o.gpu)?;
+    eprintln!("rollsweep: {msg}");
+    let f32_cpu;
+    let tested: &dyn Backend = match &picked {
+        Picked::Gpu(g) => g.as_ref(),
+        Picked::Cpu(_) => {
+            eprintln!(
+                "rollsweep: no GPU: validating the CPU's f32 path against its f64 path instead"
+            );
+            f32_cpu = Cpu {
+                precision: crate::backend::Precision::F32,
+            };
+            &f32_cpu
+        }
+    };
+    let (batch, _) = plan.batch(0..plan.runs());
+    let labels: Vec<String> = (0..plan.runs())
+        .map(|r| {
+            let (c, k) = (r / samples, r % samples);
+            let v = plan.cell(c);
+            let mut l = format!("cell {c} ({} m/s, {}°", num(v.speed_mps), num(v.swa_deg));
+            for (n, x) in plan.axis_columns().iter().zip(&v.axes) {
+                let _ = write!(l, ", {n} = {}", num(*x));
+            }
+            let _ = write!(l, ") sample {k}");
+            l
+        })
+        .collect();
+    let drives: Vec<crate::validate::Drive> = batch
+        .jobs
+        .iter()
+        .map(|j| crate::validate::Drive::of(&j.params))
+        .collect();
+    eprintln!(
+        "rollsweep: {} runs ({} cells × {samples}) on the tested path, CPU f32 and CPU f64",
+        batch.jobs.len(),
+        plan.cells()
+    );
+    let t0 = Instant::now();
+    let a = crate::validate::compare(tested, &batch, &drives, &labels)
+        .map_err(|e| CliError::Failed(format!("validate: {e}")))?;
+    print!("{}", a.report());
+    eprintln!(
+        "rollsweep: validate took {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(if a.ok() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// `rollsweep bench`: vehicle-steps per second per backend and vehicle count (`bench::bench`),
+/// printed as a table or JSON. The GPU rows need an adapter: asked for explicitly (`--backend
+/// gpu`), its absence is bad input (exit 2); in `all`, its rows are left out with the reason.
+#[allow(clippy::too_many_arguments)]
+pub fn bench(
+    scenario: Option<PathBuf>,
+    vehicles: Vec<usize>,
+    time_s: Option<f64>,
+    backends: &str,
+    steps_per_dispatch: Vec<u32>,
+    repeats: usize,
+    json: bool,
+) -> Result<ExitCode, CliError> {
+    use crate::bench::{BenchBackend, BenchOptions};
+    let list = BenchBackend::parse_list(backends).map_err(CliError::Input)?;
+    let explicit_gpu = backends
+        .split(',')
+        .any(|b| b.trim().eq_ignore_ascii_case("gpu"));
+    let defaults = BenchOptions::default();
+    let opts = BenchOptions {
+        scenario,
+        vehicles,
+        sim_time_s: time_s.or(defaults.sim_time_s),
+        backends: list.clone(),
+        gpu_steps_per_dispatch: steps_per_dispatch,
+        repeats,
+        ..defaults
+    };
+    let gpu = if list.contains(&BenchBackend::Gpu) {
+        match Gpu::new(GpuOptions::default()) {
+            Ok(g) => {
+                eprintln!("rollsweep: GPU adapter {}", gpu::describe(g.adapter_info()));
+                Some(g)
+            }
+            Err(e) if explicit_gpu => return Err(CliError::Input(format!("--backend gpu: {e}"))),
+            Err(e) => {
+                eprintln!("rollsweep: no GPU rows: {e}");
+                None
+            }
+        }
+    } else {
+        None
+    };
+    let report = crate::bench::bench(&opts, gpu.as_ref()).map_err(|e| {
+        if e.is_input() {
+            CliError::Input(e.to_string())
+        } else {
+            CliError::Failed(e.to_string())
+        }
+    })?;
+    if json {
+        println!("{}", report.to_json());
+    } else {
+        print!("{report}");
+    }
     Ok(ExitCode::SUCCESS)
 }

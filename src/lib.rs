@@ -6,9 +6,11 @@
 //! outcomes; a sweep (`sweep`) aggregates them per grid cell; `report` writes CSV, JSON and plots.
 
 pub mod backend;
+pub mod bench;
 pub mod cli;
 pub mod model;
 pub mod report;
 pub mod rsm;
 pub mod scenario;
 pub mod sweep;
+pub mod validate;

@@ -60,6 +60,56 @@ enum Command {
         /// Continue an interrupted run from OUT/.rollsweep-partial (starts afresh if there is none).
         #[arg(long)]
         resume: bool,
+        /// GPU: device memory one chunk may use, MiB (larger batches are split; results do not change).
+        #[arg(long, value_name = "MIB")]
+        gpu_memory_mib: Option<u64>,
+        /// GPU: RK4 steps per vehicle per dispatch (results do not change).
+        #[arg(long, value_name = "N")]
+        steps_per_dispatch: Option<u32>,
+    },
+    /// Vehicle-steps per second per backend and vehicle count (short runs of a scenario's cells).
+    Bench {
+        /// Scenario (default scenarios/heavy_duty_ramp.toml).
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Vehicle counts.
+        #[arg(long, value_delimiter = ',', default_value = "64,256,1024")]
+        vehicles: Vec<usize>,
+        /// Simulated time of each run, s (default 0.5).
+        #[arg(long = "time", value_name = "S")]
+        time_s: Option<f64>,
+        /// Backends: a list of cpu-f64, cpu-f32, gpu; `cpu` (both CPU paths) or `all`.
+        #[arg(long, default_value = "all")]
+        backend: String,
+        /// GPU steps per dispatch, one GPU row each (comma-separated).
+        #[arg(long, value_delimiter = ',')]
+        steps_per_dispatch: Vec<u32>,
+        /// Timed repeats (the best counts).
+        #[arg(long, default_value_t = 3)]
+        repeats: usize,
+        /// JSON instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run every cell of a scenario on the GPU and on the CPU (f32 and f64) and report their
+    /// agreement; exit 0 within tolerance, 1 not.
+    Validate {
+        scenario: PathBuf,
+        /// Backend under test: auto (GPU if any, else the CPU's f32 path), gpu, cpu.
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: BackendArg,
+        /// Runs per grid cell (default 1).
+        #[arg(long)]
+        samples: Option<usize>,
+        /// Master seed (overrides the scenario's).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// GPU: device memory one chunk may use, MiB (larger batches are split; results do not change).
+        #[arg(long, value_name = "MIB")]
+        gpu_memory_mib: Option<u64>,
+        /// GPU: RK4 steps per vehicle per dispatch (results do not change).
+        #[arg(long, value_name = "N")]
+        steps_per_dispatch: Option<u32>,
     },
     /// Join the outputs of `run --shard I/N` into the files one run of the whole sweep writes.
     Merge {
@@ -85,9 +135,10 @@ enum Command {
         /// Steering-wheel angle amplitude, deg.
         #[arg(long)]
         swa: f64,
-        /// Sample index (selects the road realization).
+        /// Sample index: on the grid, run (cell, sample) of `run` — its sampled vehicle and road.
         #[arg(long, default_value_t = 0)]
         sample: usize,
+        /// cpu (f64, the reference), gpu (the kernel's own f32 history), auto (GPU if any).
         #[arg(long, value_enum, default_value = "cpu")]
         backend: BackendArg,
         /// Output CSV (default: standard output).
@@ -195,6 +246,8 @@ fn run(args: Args) -> Result<ExitCode, cli::CliError> {
             shard_count,
             chunk_runs,
             resume,
+            gpu_memory_mib,
+            steps_per_dispatch,
         } => cli::run(&cli::RunOptions {
             scenario,
             backend: backend(b),
@@ -207,6 +260,44 @@ fn run(args: Args) -> Result<ExitCode, cli::CliError> {
             shard_count,
             chunk_runs,
             resume,
+            gpu: cli::GpuFlags {
+                memory_mib: gpu_memory_mib,
+                steps_per_dispatch,
+            },
+        }),
+        Command::Bench {
+            scenario,
+            vehicles,
+            time_s,
+            backend: b,
+            steps_per_dispatch,
+            repeats,
+            json,
+        } => cli::bench(
+            scenario,
+            vehicles,
+            time_s,
+            &b,
+            steps_per_dispatch,
+            repeats,
+            json,
+        ),
+        Command::Validate {
+            scenario,
+            backend: b,
+            samples,
+            seed,
+            gpu_memory_mib,
+            steps_per_dispatch,
+        } => cli::validate(&cli::ValidateOptions {
+            scenario,
+            backend: backend(b),
+            samples,
+            seed,
+            gpu: cli::GpuFlags {
+                memory_mib: gpu_memory_mib,
+                steps_per_dispatch,
+            },
         }),
         Command::Merge {
             out,

@@ -15,7 +15,7 @@ use std::path::Path;
 
 use gpu_cases::{Case, Drive};
 use rollsweep::backend::{Batch, Job};
-use rollsweep::model::params::{maneuver_kind, Params};
+use rollsweep::model::params::Params;
 use rollsweep::model::road::generate;
 
 const RUNS: usize = 256;
@@ -44,14 +44,7 @@ fn scenario_batch(path: &Path) -> (Batch, Vec<Case>) {
     };
     let road_of = |k: usize| (!roads.is_empty()).then(|| k % roads.len());
     let t = &sc.template;
-    let steered = t.maneuver_kind as u32 != maneuver_kind::NONE;
-    let drive = if steered {
-        Drive::Steering
-    } else if t.init_roll_rate_rps != 0.0 {
-        Drive::RollRate
-    } else {
-        Drive::LateralSpeed
-    };
+    let drive = Drive::of(t);
     let (u_lo, u_hi) = min_max(&sc.speeds_mps);
     let (a_lo, a_hi) = min_max(&sc.swa_deg);
     let mut jobs = Vec::with_capacity(RUNS);
@@ -61,11 +54,7 @@ fn scenario_batch(path: &Path) -> (Batch, Vec<Case>) {
         let (p, label) = if single_cell {
             let f = spread(0.5, 1.5, k, RUNS);
             let mut p = sc.params_for(u_lo, a_lo);
-            match drive {
-                Drive::RollRate => p.init_roll_rate_rps *= f,
-                Drive::LateralSpeed => p.init_lateral_speed_mps *= f,
-                Drive::Steering => p.swa_amplitude_rad *= f,
-            }
+            drive.scale(&mut p, f);
             (p, format!("{} drive x{f:.3}", sc.name))
         } else {
             let (i, j) = (k / 16, k % 16);
@@ -107,7 +96,7 @@ fn gpu_matches_cpu_on_every_bundled_scenario() {
         let (batch, cases) = scenario_batch(path);
         let name = path.file_name().unwrap().to_string_lossy().to_string();
         let a = gpu_cases::compare(gpu, &batch, &cases, &name);
-        if a.verdicts_equal as f64 >= 0.995 * a.runs as f64 && a.failures.is_empty() {
+        if a.ok() {
             continue;
         }
         bad.push(name);

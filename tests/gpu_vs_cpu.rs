@@ -42,7 +42,7 @@ fn gpu_matches_cpu_f32_and_f64_on_the_case_set() {
     assert!(batch.jobs.len() >= 256, "only {} cases", batch.jobs.len());
     let a = gpu_cases::compare(gpu, &batch, &cases, "case set");
     assert!(
-        a.rolled > 0 && a.rolled < a.runs,
+        a.rolled() > 0 && a.rolled() < a.runs,
         "the cases must mix rollovers and non-rollovers"
     );
     gpu_cases::assert_agreement(&a, "case set");

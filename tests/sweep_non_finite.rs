@@ -6,7 +6,7 @@
 mod sweep_support;
 
 use rollsweep::backend::cpu::Cpu;
-use rollsweep::backend::{Backend, Batch};
+use rollsweep::backend::{Backend, BackendError, Batch};
 use rollsweep::model::run::Outcome;
 use rollsweep::scenario;
 use rollsweep::sweep::execute::{execute, Options};
@@ -25,8 +25,8 @@ impl Backend for Flaky {
     fn device(&self) -> String {
         "flaky test backend".into()
     }
-    fn run(&self, batch: &Batch) -> Vec<Outcome> {
-        let mut out = Cpu::default().run(batch);
+    fn run(&self, batch: &Batch) -> Result<Vec<Outcome>, BackendError> {
+        let mut out = Cpu::default().outcomes(batch);
         for (o, job) in out.iter_mut().zip(&batch.jobs) {
             if job.params.sprung_mass_kg < 965.71081 {
                 o.status = 1;
@@ -34,7 +34,7 @@ impl Backend for Flaky {
                 o.ltr_max = f64::NAN;
             }
         }
-        out
+        Ok(out)
     }
 }
 

@@ -21,23 +21,10 @@ impl Default for Cpu {
     }
 }
 
-impl Backend for Cpu {
-    fn name(&self) -> &'static str {
-        "cpu"
-    }
-
-    fn device(&self) -> String {
-        format!(
-            "CPU, {} rayon threads, {}",
-            rayon::current_num_threads(),
-            match self.precision {
-                Precision::F64 => "f64",
-                Precision::F32 => "f32",
-            }
-        )
-    }
-
-    fn run(&self, batch: &Batch) -> Vec<Outcome> {
+impl Cpu {
+    /// Runs every job of the batch (the CPU path cannot fail: a blow-up is an outcome with a
+    /// non-finite status).
+    pub fn outcomes(&self, batch: &Batch) -> Vec<Outcome> {
         match self.precision {
             Precision::F64 => batch
                 .jobs
@@ -77,5 +64,26 @@ impl Backend for Cpu {
                     .collect()
             }
         }
+    }
+}
+
+impl Backend for Cpu {
+    fn name(&self) -> &'static str {
+        "cpu"
+    }
+
+    fn device(&self) -> String {
+        format!(
+            "CPU, {} rayon threads, {}",
+            rayon::current_num_threads(),
+            match self.precision {
+                Precision::F64 => "f64",
+                Precision::F32 => "f32",
+            }
+        )
+    }
+
+    fn run(&self, batch: &Batch) -> Result<Vec<Outcome>, crate::backend::BackendError> {
+        Ok(self.outcomes(batch))
     }
 }

@@ -17,8 +17,8 @@
 //!
 //! # For the command line
 //! - `--backend gpu`: [`Gpu::new`]; on `Err` print it (it carries wgpu's reason and the fix,
-//!   `apt-get install mesa-vulkan-drivers`) and exit 2. Run batches with [`Gpu::try_run`] (the
-//!   infallible [`Backend::run`](crate::backend::Backend::run) panics with the error instead).
+//!   `apt-get install mesa-vulkan-drivers`) and exit 2. Run batches with [`Gpu::try_run`] (or
+//!   [`Backend::run`](crate::backend::Backend::run), the same with the error in words).
 //! - `--backend auto`: [`probe`] (or [`available`]); `Ok(info)` → [`Gpu::new`], and report
 //!   [`describe`]`(&info)` (e.g. `llvmpipe (LLVM 15.0.6, 256 bits) (Cpu, Vulkan)`, the same string
 //!   as `Backend::device`); `Err(e)` → the CPU backend, with `e` as the message.

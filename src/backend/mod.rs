@@ -32,12 +32,18 @@ pub enum Precision {
     F32,
 }
 
+/// Why a backend could not finish a batch (a GPU device lost, out of memory, …). A failed batch is
+/// an error, never a batch of wrong numbers.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct BackendError(pub String);
+
 /// A backend integrates batches into per-run outcomes, in job order.
 pub trait Backend {
     /// Short name (`cpu`, `gpu`).
     fn name(&self) -> &'static str;
     /// The device in words (CPU model and thread count, or the adapter).
     fn device(&self) -> String;
-    /// Runs every job of the batch.
-    fn run(&self, batch: &Batch) -> Vec<Outcome>;
+    /// Runs every job of the batch; one outcome per job, in job order.
+    fn run(&self, batch: &Batch) -> Result<Vec<Outcome>, BackendError>;
 }

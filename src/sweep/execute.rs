@@ -151,20 +151,18 @@ pub fn execute(plan: &Plan, backend: &dyn Backend, opts: &Options) -> Result<Sum
         }
         let t0 = Instant::now();
         let (batch, values) = plan.batch(r.clone());
-        // A backend that panics (the GPU one does on device loss) fails the command; the chunks
-        // done stay in the journal for --resume.
-        let outcomes =
-            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| backend.run(&batch)))
-                .map_err(|_| {
-                    SweepError::Failed(format!(
-                    "backend {} failed in chunk {k} (runs {}..{}); the chunks done are kept in {} \
-                     for --resume",
-                    backend.name(),
-                    r.start,
-                    r.end,
-                    opts.out.join(crate::sweep::journal::JOURNAL_DIR).display()
-                ))
-                })?;
+        // A failed batch (a GPU device lost, out of memory) fails the command; the chunks done
+        // stay in the journal for --resume.
+        let outcomes = backend.run(&batch).map_err(|e| {
+            SweepError::Failed(format!(
+                "backend {} failed in chunk {k} (runs {}..{}): {e}; the chunks done are kept in {} \
+                 for --resume",
+                backend.name(),
+                r.start,
+                r.end,
+                opts.out.join(crate::sweep::journal::JOURNAL_DIR).display()
+            ))
+        })?;
         if outcomes.len() != batch.jobs.len() {
             return Err(SweepError::Failed(format!(
                 "backend {} returned {} outcomes for {} runs",

@@ -275,10 +275,9 @@ impl Backend for Gpu {
         describe(&self.info)
     }
 
-    /// The trait is infallible: a GPU failure panics with the error rather than returning wrong
-    /// numbers. Callers that want the error call [`Gpu::try_run`].
-    fn run(&self, batch: &Batch) -> Vec<Outcome> {
+    /// [`Gpu::try_run`], its error in words.
+    fn run(&self, batch: &Batch) -> Result<Vec<Outcome>, crate::backend::BackendError> {
         self.try_run(batch)
-            .unwrap_or_else(|e| panic!("GPU backend failed: {e}"))
+            .map_err(|e| crate::backend::BackendError(e.to_string()))
     }
 }

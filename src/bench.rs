@@ -1,0 +1,744 @@
+//! `rollsweep bench` (SPEC §6): vehicle-steps per second per backend and vehicle count.
+//!
+//! A bench takes a scenario's runs, spread evenly over its grid cells (and samples, through
+//! [`Plan`]), cuts every run's `t_end_s` to a short simulated time, and integrates the same batch
+//! on each backend: the CPU in f64 and in f32 ([`Cpu::outcomes`]) and the GPU
+//! ([`GpuView::try_run`], once per steps-per-dispatch setting). The wall clock covers the whole
+//! call (for the GPU: upload, dispatches, readback); the best of `repeats` calls is reported. The
+//! GPU's first batch of an axle count builds its pipeline, so one short untimed run per axle count
+//! comes first.
+//!
+//! Vehicle-steps count the steps the runs actually integrated: a run that rolled over (and is not
+//! followed) or went non-finite stops, and costs nothing after that ([`steps_integrated`]).
+
+use std::collections::BTreeSet;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::backend::cpu::Cpu;
+use crate::backend::gpu::{Gpu, GpuOptions};
+use crate::backend::{Backend, Batch, Precision};
+use crate::model::params::Params;
+use crate::model::run::{step_count, Outcome};
+use crate::model::state::status;
+use crate::scenario::{self, Scenario, ScenarioError};
+use crate::sweep::plan::Plan;
+
+/// The bundled scenario a bench runs when none is given (the paper's 8-axle vehicle).
+pub const DEFAULT_SCENARIO: &str = "scenarios/heavy_duty_ramp.toml";
+
+/// Default vehicle counts.
+pub const DEFAULT_VEHICLES: [usize; 3] = [64, 256, 1024];
+
+/// Default simulated time per run, s.
+pub const DEFAULT_SIM_TIME_S: f64 = 0.5;
+
+/// Default number of timed calls per measurement (the best counts).
+pub const DEFAULT_REPEATS: usize = 3;
+
+/// Most vehicles one measurement may have.
+pub const MAX_VEHICLES: usize = 1 << 24;
+
+/// A backend configuration a bench measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+pub enum BenchBackend {
+    /// The rayon CPU path in f64 (the reference).
+    #[serde(rename = "cpu-f64")]
+    CpuF64,
+    /// The rayon CPU path in f32 (the GPU's twin).
+    #[serde(rename = "cpu-f32")]
+    CpuF32,
+    /// The wgpu GPU path.
+    #[serde(rename = "gpu")]
+    Gpu,
+}
+
+impl BenchBackend {
+    /// Every backend, in report order.
+    pub const ALL: [BenchBackend; 3] = [
+        BenchBackend::CpuF64,
+        BenchBackend::CpuF32,
+        BenchBackend::Gpu,
+    ];
+
+    /// The name used on the command line and in reports: `cpu-f64`, `cpu-f32`, `gpu`.
+    pub fn name(self) -> &'static str {
+        match self {
+            BenchBackend::CpuF64 => "cpu-f64",
+            BenchBackend::CpuF32 => "cpu-f32",
+            BenchBackend::Gpu => "gpu",
+        }
+    }
+
+    /// Parses a comma-separated list: `cpu-f64`, `cpu-f32`, `gpu`, `cpu` (both CPU paths) or
+    /// `all`; duplicates are dropped, report order is kept.
+    pub fn parse_list(s: &str) -> Result<Vec<BenchBackend>, String> {
+        let mut out = BTreeSet::new();
+        for item in s.split(',').map(str::trim) {
+            match item {
+                "cpu" => {
+                    out.insert(BenchBackend::CpuF64);
+                    out.insert(BenchBackend::CpuF32);
+                }
+                "all" => out.extend(BenchBackend::ALL),
+                other => {
+                    out.insert(other.parse()?);
+                }
+            }
+        }
+        Ok(out.into_iter().collect())
+    }
+}
+
+impl std::str::FromStr for BenchBackend {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim() {
+            "cpu-f64" => Ok(BenchBackend::CpuF64),
+            "cpu-f32" => Ok(BenchBackend::CpuF32),
+            "gpu" => Ok(BenchBackend::Gpu),
+            other => Err(format!(
+                "unknown backend {other:?}: expected cpu-f64, cpu-f32, gpu, cpu or all"
+            )),
+        }
+    }
+}
+
+impl fmt::Display for BenchBackend {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// What to measure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BenchOptions {
+    /// The scenario; `None`: [`DEFAULT_SCENARIO`] (see [`BenchOptions::scenario_path`]).
+    pub scenario: Option<PathBuf>,
+    /// Vehicle counts, one measurement each (default [`DEFAULT_VEHICLES`]).
+    pub vehicles: Vec<usize>,
+    /// Simulated time per run, s (default [`DEFAULT_SIM_TIME_S`]); `None`: the scenario's own
+    /// `t_end_s`. At most the scenario's `t_end_s`.
+    pub sim_time_s: Option<f64>,
+    /// Backends to measure, in any order (default all). `Gpu` without a [`Gpu`] passed to
+    /// [`bench`] is skipped and listed in [`BenchReport::skipped`].
+    pub backends: Vec<BenchBackend>,
+    /// GPU steps per dispatch to measure, one row each; empty: the [`Gpu`]'s own setting.
+    pub gpu_steps_per_dispatch: Vec<u32>,
+    /// Timed calls per measurement, ≥ 1 (default [`DEFAULT_REPEATS`]); the best counts.
+    pub repeats: usize,
+    /// Master seed of the runs' sampled parameters and roads; `None`: the scenario's.
+    pub seed: Option<u64>,
+}
+
+impl Default for BenchOptions {
+    fn default() -> Self {
+        BenchOptions {
+            scenario: None,
+            vehicles: DEFAULT_VEHICLES.to_vec(),
+            sim_time_s: Some(DEFAULT_SIM_TIME_S),
+            backends: BenchBackend::ALL.to_vec(),
+            gpu_steps_per_dispatch: Vec::new(),
+            repeats: DEFAULT_REPEATS,
+            seed: None,
+        }
+    }
+}
+
+impl BenchOptions {
+    /// The scenario file: the given one, else [`DEFAULT_SCENARIO`] under the working directory,
+    /// else under the crate's source directory (a binary run from its build tree).
+    pub fn scenario_path(&self) -> PathBuf {
+        if let Some(p) = &self.scenario {
+            return p.clone();
+        }
+        let here = PathBuf::from(DEFAULT_SCENARIO);
+        if here.is_file() {
+            return here;
+        }
+        let built = Path::new(env!("CARGO_MANIFEST_DIR")).join(DEFAULT_SCENARIO);
+        if built.is_file() {
+            built
+        } else {
+            here
+        }
+    }
+
+    /// Every bad option, with the command-line flag it comes from.
+    fn check(&self) -> Result<(), BenchError> {
+        let mut bad = Vec::new();
+        if self.vehicles.is_empty() {
+            bad.push(("--vehicles", "give at least one vehicle count".to_string()));
+        }
+        for &n in &self.vehicles {
+            if !(1..=MAX_VEHICLES).contains(&n) {
+                bad.push((
+                    "--vehicles",
+                    format!("must be in 1..={MAX_VEHICLES}, got {n}"),
+                ));
+            }
+        }
+        if let Some(t) = self.sim_time_s {
+            if !(t.is_finite() && t > 0.0) {
+                bad.push((
+                    "--time",
+                    format!("must be a positive number of seconds, got {t}"),
+                ));
+            }
+        }
+        if self.backends.is_empty() {
+            bad.push(("--backend", "give at least one backend".to_string()));
+        }
+        if self.gpu_steps_per_dispatch.contains(&0) {
+            bad.push(("--steps-per-dispatch", "must be ≥ 1, got 0".to_string()));
+        }
+        if self.repeats == 0 {
+            bad.push(("--repeats", "must be ≥ 1, got 0".to_string()));
+        }
+        if bad.is_empty() {
+            Ok(())
+        } else {
+            Err(BenchError::Options {
+                reasons: bad
+                    .into_iter()
+                    .map(|(flag, why)| format!("{flag}: {why}"))
+                    .collect(),
+            })
+        }
+    }
+}
+
+/// Why a bench could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    /// Bad options (each reason names its flag).
+    #[error("{}", reasons.join("; "))]
+    Options { reasons: Vec<String> },
+    /// The scenario does not load.
+    #[error("{0}")]
+    Load(#[from] ScenarioError),
+    /// The scenario's runs break a rule.
+    #[error("{path}: {reason}")]
+    Scenario { path: PathBuf, reason: String },
+    /// A backend failed a batch.
+    #[error("bench on {backend} ({device}), {vehicles} vehicles: {reason}")]
+    Backend {
+        backend: BenchBackend,
+        device: String,
+        vehicles: usize,
+        reason: String,
+    },
+}
+
+impl BenchError {
+    /// Whether the input (options, scenario) is at fault, rather than a device: exit 2, not 1.
+    pub fn is_input(&self) -> bool {
+        !matches!(self, BenchError::Backend { .. })
+    }
+}
+
+/// One measurement: one backend (and steps-per-dispatch setting) on one batch.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BenchRow {
+    /// The backend.
+    pub backend: BenchBackend,
+    /// Its device in words ([`Backend::device`]).
+    pub device: String,
+    /// Vehicles in the batch.
+    pub vehicles: usize,
+    /// GPU steps per dispatch (`None` for the CPU).
+    pub steps_per_dispatch: Option<u32>,
+    /// Steps the runs integrated, summed over the batch ([`steps_integrated`]).
+    pub vehicle_steps: u64,
+    /// Steps the runs would take without stopping early (`vehicles × round(t/dt)`).
+    pub planned_steps: u64,
+    /// Runs that stopped before the end (rolled over and not followed, or non-finite).
+    pub stopped: usize,
+    /// Wall time of the best call, s.
+    pub wall_s: f64,
+    /// Wall time of every timed call, s, in order.
+    pub wall_s_all: Vec<f64>,
+    /// `vehicle_steps / wall_s`.
+    pub vehicle_steps_per_s: f64,
+}
+
+/// The result of [`bench`]: one row per backend (and GPU steps-per-dispatch setting) and vehicle
+/// count, plus what the numbers depend on. Prints as a table ([`fmt::Display`]); serializes to
+/// JSON (`serde_json::to_string_pretty`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BenchReport {
+    /// Scenario name.
+    pub scenario: String,
+    /// Scenario file.
+    pub scenario_path: PathBuf,
+    /// Grid cells the runs are spread over.
+    pub cells: u64,
+    /// Simulated time per run, s.
+    pub sim_time_s: f64,
+    /// The scenario's own simulated time, s.
+    pub scenario_t_end_s: f64,
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Master seed of the runs.
+    pub seed: u64,
+    /// Timed calls per measurement.
+    pub repeats: usize,
+    /// Rayon threads of the CPU backend.
+    pub cpu_threads: usize,
+    /// `/proc/loadavg` (1, 5, 15 min) before and after the bench, where there is one: on a
+    /// shared machine the numbers depend on it.
+    pub load_avg_before: Option<[f64; 3]>,
+    pub load_avg_after: Option<[f64; 3]>,
+    /// The measurements, by backend, then steps per dispatch, then vehicle count.
+    pub rows: Vec<BenchRow>,
+    /// Backends asked for but not measured, with the reason.
+    pub skipped: Vec<(BenchBackend, String)>,
+}
+
+impl BenchReport {
+    /// The report as pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a bench report serializes")
+    }
+}
+
+fn fmt_load(l: &Option<[f64; 3]>) -> String {
+    match l {
+        Some([a, b, c]) => format!("{a:.2} {b:.2} {c:.2}"),
+        None => "n/a".into(),
+    }
+}
+
+impl fmt::Display for BenchReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "bench: {} ({}), {} vehicles spread over {} cells",
+            self.scenario,
+            self.scenario_path.display(),
+            self.rows
+                .iter()
+                .map(|r| r.vehicles)
+                .collect::<BTreeSet<_>>()
+                .iter()
+                .map(usize::to_string)
+                .collect::<Vec<_>>()
+                .join("/"),
+            self.cells
+        )?;
+        writeln!(
+            f,
+            "  {} s simulated per run (scenario: {} s), dt {} s, seed {}, best of {}; {} CPU threads",
+            self.sim_time_s,
+            self.scenario_t_end_s,
+            self.dt_s,
+            self.seed,
+            self.repeats,
+            self.cpu_threads
+        )?;
+        writeln!(
+            f,
+            "  load average {} before, {} after",
+            fmt_load(&self.load_avg_before),
+            fmt_load(&self.load_avg_after)
+        )?;
+        let mut devices = BTreeSet::new();
+        for r in &self.rows {
+            devices.insert((r.backend, r.device.as_str()));
+        }
+        for (b, d) in devices {
+            writeln!(f, "  {:<8} {d}", b.name())?;
+        }
+        for (b, why) in &self.skipped {
+            writeln!(f, "  {:<8} skipped: {why}", b.name())?;
+        }
+        writeln!(
+            f,
+            "{:<8} {:>8} {:>10} {:>14} {:>8} {:>9} {:>15}",
+            "backend",
+            "vehicles",
+            "steps/disp",
+            "vehicle-steps",
+            "stopped",
+            "wall s",
+            "vehicle-steps/s"
+        )?;
+        for r in &self.rows {
+            writeln!(
+                f,
+                "{:<8} {:>8} {:>10} {:>14} {:>8} {:>9.3} {:>15.0}",
+                r.backend.name(),
+                r.vehicles,
+                r.steps_per_dispatch
+                    .map(|k| k.to_string())
+                    .unwrap_or_else(|| "-".into()),
+                r.vehicle_steps,
+                r.stopped,
+                r.wall_s,
+                r.vehicle_steps_per_s
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// `/proc/loadavg`'s three averages, where there is one.
+fn load_avg() -> Option<[f64; 3]> {
+    let text = std::fs::read_to_string("/proc/loadavg").ok()?;
+    let mut it = text.split_whitespace().map(|s| s.parse::<f64>().ok());
+    Some([it.next()??, it.next()??, it.next()??])
+}
+
+/// Index `k` of the step time `t_k = t_{k−1} + dt` (from `t_0 = 0`, accumulated as the model
+/// does in its own precision) that equals `time`, else the nearest one, up to `total`.
+fn step_index(time: f64, dt: f64, total: usize, precision: Precision) -> usize {
+    let mut best = (f64::INFINITY, 0);
+    let (mut t64, mut t32) = (0.0f64, 0.0f32);
+    let dt32 = dt as f32;
+    for k in 0..=total {
+        let t = match precision {
+            Precision::F64 => t64,
+            Precision::F32 => t32 as f64,
+        };
+        let d = (t - time).abs();
+        if d == 0.0 {
+            return k;
+        }
+        if d < best.0 {
+            best = (d, k);
+        } else if t > time {
+            break;
+        }
+        t64 += dt;
+        t32 += dt32;
+    }
+    best.1
+}
+
+/// Steps run `p` integrated to give outcome `o` on a backend computing in `precision`.
+///
+/// A run calls the step function `round(t_end/dt)` times unless it stops: a rollover that is not
+/// followed is found at the start of the step from `t_k` (recorded as the rollover time), which
+/// then returns, so `k + 1` calls; a non-finite state appears at the end of the step to `t_k`
+/// (recorded as the non-finite time), so `k` calls. Both times are matched against the step
+/// times accumulated in the backend's precision (the GPU's is f32).
+pub fn steps_integrated(p: &Params<f64>, o: &Outcome, precision: Precision) -> u64 {
+    let total = step_count(p);
+    let n = if let (true, Some(t)) = (o.rollover && p.follow_rollover <= 0.0, o.rollover_s) {
+        step_index(t, p.dt_s, total, precision) + 1
+    } else if let (true, Some(t)) = (o.status != status::OK, o.non_finite_s) {
+        step_index(t, p.dt_s, total, precision)
+    } else {
+        total
+    };
+    n.min(total) as u64
+}
+
+/// The batch of a bench: `vehicles` runs of `scn` (master seed `seed`) spread evenly over its
+/// cells × samples — with `samples = ⌈vehicles / cells⌉` per cell, run `⌊i·runs / vehicles⌋` for
+/// `i < vehicles`, so every cell gets its share — built as a sweep builds them ([`Plan::batch`]),
+/// with every run's `t_end_s` set to `sim_time_s`.
+pub fn bench_batch(
+    scn: &Scenario,
+    vehicles: usize,
+    sim_time_s: f64,
+    seed: u64,
+) -> Result<Batch, BenchError> {
+    let rule = |reason| BenchError::Scenario {
+        path: scn.path.clone(),
+        reason,
+    };
+    let cells = Plan::new(scn, 1, seed).map_err(rule)?.cells();
+    let samples = (vehicles as u64).div_ceil(cells).max(1);
+    let plan = Plan::new(scn, samples, seed).map_err(rule)?;
+    plan.validate().map_err(rule)?;
+    let total = plan.runs();
+    let picks: Vec<u64> = (0..vehicles as u64)
+        .map(|i| (i as u128 * total as u128 / vehicles as u128) as u64)
+        .collect();
+    let parts: Vec<Batch> = picks.par_iter().map(|&r| plan.batch(r..r + 1).0).collect();
+    let mut batch = Batch::default();
+    for part in parts {
+        let offset = batch.roads.len();
+        batch.roads.extend(part.roads);
+        batch.jobs.extend(part.jobs.into_iter().map(|mut j| {
+            j.road = j.road.map(|k| k + offset);
+            j.params.t_end_s = sim_time_s;
+            j
+        }));
+    }
+    Ok(batch)
+}
+
+/// Steps the runs of `batch` integrated, summed, given their outcomes on a backend computing in
+/// `precision` ([`steps_integrated`]).
+pub fn batch_steps(batch: &Batch, outcomes: &[Outcome], precision: Precision) -> u64 {
+    batch
+        .jobs
+        .iter()
+        .zip(outcomes)
+        .map(|(j, o)| steps_integrated(&j.params, o, precision))
+        .sum()
+}
+
+/// Best-of-`repeats` wall time of `f`, and its (last) outcomes.
+fn time_it<E>(
+    repeats: usize,
+    mut f: impl FnMut() -> Result<Vec<Outcome>, E>,
+) -> Result<(Vec<f64>, Vec<Outcome>), E> {
+    let mut walls = Vec::with_capacity(repeats);
+    let mut out = Vec::new();
+    for _ in 0..repeats {
+        let t0 = Instant::now();
+        out = f()?;
+        walls.push(t0.elapsed().as_secs_f64());
+    }
+    Ok((walls, out))
+}
+
+fn row(
+    backend: BenchBackend,
+    device: String,
+    steps_per_dispatch: Option<u32>,
+    batch: &Batch,
+    precision: Precision,
+    walls: Vec<f64>,
+    outcomes: &[Outcome],
+) -> BenchRow {
+    let steps: Vec<u64> = batch
+        .jobs
+        .iter()
+        .zip(outcomes)
+        .map(|(j, o)| steps_integrated(&j.params, o, precision))
+        .collect();
+    let planned: u64 = batch
+        .jobs
+        .iter()
+        .map(|j| step_count(&j.params) as u64)
+        .sum();
+    let stopped = batch
+        .jobs
+        .iter()
+        .zip(&steps)
+        .filter(|(j, s)| **s < step_count(&j.params) as u64)
+        .count();
+    let vehicle_steps = steps.iter().sum::<u64>();
+    let wall_s = walls.iter().copied().fold(f64::INFINITY, f64::min);
+    BenchRow {
+        backend,
+        device,
+        vehicles: batch.jobs.len(),
+        steps_per_dispatch,
+        vehicle_steps,
+        planned_steps: planned,
+        stopped,
+        wall_s,
+        wall_s_all: walls,
+        vehicle_steps_per_s: vehicle_steps as f64 / wall_s,
+    }
+}
+
+/// Runs the bench: for each vehicle count, one batch (see the module docs) integrated on each
+/// backend of `opts`, `opts.repeats` times. `gpu` is the GPU backend to measure (`None`: a `Gpu`
+/// in `opts.backends` is skipped and listed in the report).
+pub fn bench(opts: &BenchOptions, gpu: Option<&Gpu>) -> Result<BenchReport, BenchError> {
+    opts.check()?;
+    let path = opts.scenario_path();
+    let scn: Scenario = scenario::load(&path)?;
+    let t_end = scn.template.t_end_s;
+    let dt = scn.template.dt_s;
+    let sim_time_s = opts.sim_time_s.unwrap_or(t_end);
+    if sim_time_s > t_end || sim_time_s < dt {
+        return Err(BenchError::Options {
+            reasons: vec![format!(
+                "--time: must be in {dt}..={t_end} s (the scenario's dt_s and t_end_s), got {sim_time_s}"
+            )],
+        });
+    }
+    let seed = opts.seed.unwrap_or(scn.seed);
+    let cells = Plan::new(&scn, 1, seed)
+        .map_err(|reason| BenchError::Scenario {
+            path: path.clone(),
+            reason,
+        })?
+        .cells();
+
+    let mut backends = opts.backends.clone();
+    backends.sort();
+    backends.dedup();
+    let mut skipped = Vec::new();
+    if gpu.is_none() && backends.contains(&BenchBackend::Gpu) {
+        backends.retain(|b| *b != BenchBackend::Gpu);
+        skipped.push((
+            BenchBackend::Gpu,
+            "no GPU backend (no adapter, or not created)".to_string(),
+        ));
+    }
+    let gpu_settings: Vec<u32> = match gpu {
+        Some(g) if opts.gpu_steps_per_dispatch.is_empty() => vec![g.options().steps_per_dispatch],
+        _ => opts.gpu_steps_per_dispatch.clone(),
+    };
+
+    let load_avg_before = load_avg();
+    let mut warmed = BTreeSet::new();
+    let mut rows = Vec::new();
+    for &n in &opts.vehicles {
+        let batch = bench_batch(&scn, n, sim_time_s, seed)?;
+        for &b in &backends {
+            let fail = |device: String, reason: String| BenchError::Backend {
+                backend: b,
+                device,
+                vehicles: n,
+                reason,
+            };
+            match b {
+                BenchBackend::CpuF64 | BenchBackend::CpuF32 => {
+                    let precision = if b == BenchBackend::CpuF64 {
+                        Precision::F64
+                    } else {
+                        Precision::F32
+                    };
+                    let cpu = Cpu { precision };
+                    let (walls, out) = time_it(opts.repeats, || Ok::<_, ()>(cpu.outcomes(&batch)))
+                        .expect("the CPU path cannot fail");
+                    rows.push(row(b, cpu.device(), None, &batch, precision, walls, &out));
+                }
+                BenchBackend::Gpu => {
+                    let g = gpu.expect("checked above");
+                    warm_up(g, &batch, &mut warmed).map_err(|reason| fail(g.device(), reason))?;
+                    for &k in &gpu_settings {
+                        let view = g.with_options(GpuOptions {
+                            steps_per_dispatch: k,
+                            ..g.options()
+                        });
+                        let (walls, out) = time_it(opts.repeats, || view.try_run(&batch))
+                            .map_err(|e| fail(g.device(), e.to_string()))?;
+                        rows.push(row(
+                            b,
+                            g.device(),
+                            Some(k),
+                            &batch,
+                            Precision::F32,
+                            walls,
+                            &out,
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    rows.sort_by_key(|r| (r.backend, r.steps_per_dispatch, r.vehicles));
+    Ok(BenchReport {
+        scenario: scn.name.clone(),
+        scenario_path: path,
+        cells,
+        sim_time_s,
+        scenario_t_end_s: t_end,
+        dt_s: dt,
+        seed,
+        repeats: opts.repeats,
+        cpu_threads: rayon::current_num_threads(),
+        load_avg_before,
+        load_avg_after: load_avg(),
+        rows,
+        skipped,
+    })
+}
+
+/// Builds the GPU pipeline of every axle count of `batch` not yet in `warmed`: one run of a few
+/// steps each, untimed.
+fn warm_up(gpu: &Gpu, batch: &Batch, warmed: &mut BTreeSet<usize>) -> Result<(), String> {
+    for job in &batch.jobs {
+        let axles = job.params.axle_count();
+        if !warmed.insert(axles) {
+            continue;
+        }
+        let mut job = job.clone();
+        job.params.t_end_s = 4.0 * job.params.dt_s;
+        let roads = match job.road {
+            Some(k) => {
+                job.road = Some(0);
+                vec![batch.roads[k].clone()]
+            }
+            None => Vec::new(),
+        };
+        gpu.try_run(&Batch {
+            jobs: vec![job],
+            roads,
+        })
+        .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn step_index_finds_the_accumulated_time() {
+        let dt = 0.001;
+        for precision in [Precision::F64, Precision::F32] {
+            let (mut t64, mut t32) = (0.0f64, 0.0f32);
+            for k in 0..=3000 {
+                let t = match precision {
+                    Precision::F64 => t64,
+                    Precision::F32 => t32 as f64,
+                };
+                if k % 37 == 0 {
+                    assert_eq!(step_index(t, dt, 3000, precision), k, "{precision:?} k={k}");
+                }
+                t64 += dt;
+                t32 += dt as f32;
+            }
+        }
+        // Beyond the last step: the last index.
+        assert_eq!(step_index(10.0, dt, 100, Precision::F64), 100);
+    }
+
+    #[test]
+    fn backend_lists_parse() {
+        use BenchBackend::*;
+        assert_eq!(
+            BenchBackend::parse_list("gpu,cpu").unwrap(),
+            vec![CpuF64, CpuF32, Gpu]
+        );
+        assert_eq!(
+            BenchBackend::parse_list("all").unwrap(),
+            vec![CpuF64, CpuF32, Gpu]
+        );
+        assert_eq!(BenchBackend::parse_list("cpu-f32").unwrap(), vec![CpuF32]);
+        for bad in ["", "cuda", "cpu-f16", "gpu,,cpu"] {
+            assert!(BenchBackend::parse_list(bad).is_err(), "{bad:?}");
+        }
+    }
+
+    #[test]
+    fn bad_options_are_all_reported() {
+        let opts = BenchOptions {
+            vehicles: vec![0],
+            sim_time_s: Some(-1.0),
+            backends: vec![],
+            gpu_steps_per_dispatch: vec![0],
+            repeats: 0,
+            ..BenchOptions::default()
+        };
+        let e = opts.check().unwrap_err();
+        assert!(e.is_input());
+        let text = e.to_string();
+        for flag in [
+            "--vehicles",
+            "--time",
+            "--backend",
+            "--steps-per-dispatch",
+            "--repeats",
+        ] {
+            assert!(text.contains(flag), "{flag} missing in {text}");
+        }
+    }
+}
