@@ -305,6 +305,19 @@ fn residual_plot_holds_points_and_guides() {
         "±2σ guides"
     );
     assert!(has_text(&els, "fitted max |LTR| (−)") && has_text(&els, "residual (−)"));
+    // The legend sits below the chart (residuals can be anywhere inside it): its labels are lower
+    // than the x-axis description.
+    let y_of = |needle: &str| {
+        els.iter()
+            .find(|e| e.name == "text" && e.text.contains(needle))
+            .and_then(|e| attr(e, "y"))
+            .and_then(|y| y.parse::<f64>().ok())
+            .unwrap_or_else(|| panic!("no text {needle:?} with a y"))
+    };
+    let axis = y_of("fitted max |LTR|");
+    for label in ["runs", "±2σ̂ (residual standard error)"] {
+        assert!(y_of(label) > axis, "{label:?} not below the chart");
+    }
 }
 
 #[test]
@@ -321,6 +334,14 @@ fn clipping_keeps_the_visible_parts() {
         (0.0, 1.0),
     );
     assert_eq!(parts.len(), 2);
+    // A long series wholly inside stays one line: its points are kept as they are (a + 1·(b − a)
+    // need not round to b, which once split a trace's roll series into 11 pieces).
+    let long: Vec<(f64, f64)> = (0..3000)
+        .map(|i| (0.01 * i as f64, 0.3 + 1e-3 * (i as f64).sin()))
+        .collect();
+    let parts = clip(&long, (0.0, 30.0), (0.0, 1.0));
+    assert_eq!(parts.len(), 1);
+    assert_eq!(parts[0], long);
 }
 
 #[test]

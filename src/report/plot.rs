@@ -210,8 +210,18 @@ pub fn clip(points: &[(f64, f64)], xr: (f64, f64), yr: (f64, f64)) -> Vec<Vec<(f
             cur.clear();
             continue;
         }
-        let pa = (a.0 + t0 * dx, a.1 + t0 * dy);
-        let pb = (a.0 + t1 * dx, a.1 + t1 * dy);
+        // The end points themselves where not clipped: a + 1·(b − a) need not round to b, and
+        // the next segment must find its start equal to this one's end to continue the line.
+        let pa = if t0 == 0.0 {
+            a
+        } else {
+            (a.0 + t0 * dx, a.1 + t0 * dy)
+        };
+        let pb = if t1 == 1.0 {
+            b
+        } else {
+            (a.0 + t1 * dx, a.1 + t1 * dy)
+        };
         if cur.last() != Some(&pa) {
             if cur.len() > 1 {
                 parts.push(std::mem::take(&mut cur));
@@ -594,12 +604,14 @@ fn padded(lo: f64, hi: f64, frac: f64) -> (f64, f64) {
 
 /// Residuals against fitted values as SVG.
 pub fn residual_plot(r: &ResidualPlot) -> Result<String, PlotError> {
-    let (w, h) = (900u32, 560u32);
+    let (w, h) = (900u32, 600u32);
     let mut buf = String::new();
     let mut dashes = Dashes::new();
     {
         let root = SVGBackend::with_string(&mut buf, (w, h)).into_drawing_area();
         root.fill(&WHITE)?;
+        // The legend goes below the chart: residuals can lie anywhere in the plotting area.
+        let (top, bottom) = root.split_vertically(h - 40);
         let (fmin, fmax) = r
             .points
             .iter()
@@ -609,7 +621,7 @@ pub fn residual_plot(r: &ResidualPlot) -> Result<String, PlotError> {
         let emax = r.points.iter().fold(2.5 * r.sigma, |a, p| a.max(p.1.abs()));
         let xr = padded(fmin, fmax, 0.05);
         let yr = (-1.1 * emax, 1.1 * emax);
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(&top)
             .caption(&r.title, font(TITLE_PX))
             .margin(12)
             .margin_right(24)
@@ -641,21 +653,16 @@ pub fn residual_plot(r: &ResidualPlot) -> Result<String, PlotError> {
                 vec![(xr.0, -2.0 * r.sigma), (xr.1, -2.0 * r.sigma)],
             ],
         };
+        let guide_style = guides.style;
+        let guide_label = guides.label.clone();
         draw_lines(&mut chart, &[zero, guides], &mut dashes, xr, yr)?;
         let blue = RGBColor(31, 119, 180);
-        chart
-            .draw_series(r.points.iter().map(|p| Circle::new(*p, 4, blue.filled())))?
-            .label("runs")
-            .legend(move |(x, y)| Circle::new((x + 17, y), 4, blue.filled()));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font(font(LEGEND_PX))
-            .legend_area_size(46)
-            .margin(12)
-            .draw()?;
+        chart.draw_series(r.points.iter().map(|p| Circle::new(*p, 4, blue.filled())))?;
+        let entries = [
+            (Icon::Dot(blue), "runs".to_string()),
+            (Icon::Line(dashes.style(guide_style)), guide_label),
+        ];
+        legend_below(&bottom, &entries, 102)?;
         root.present()?;
     }
     Ok(finish(buf, &dashes))
@@ -697,7 +704,7 @@ pub fn trace_plot(rows: &[TraceRow], outcome: &Outcome, title: &str) -> Result<S
         ];
         let events: Vec<(&str, f64, LineStyle)> = [
             (
-                "lift-off",
+                "first wheel lift-off",
                 outcome.lift_off_s,
                 LineStyle::dashed((255, 127, 14), 2, 8, 5),
             ),

@@ -1,0 +1,154 @@
+//! The heavy-duty study end to end (issue 5, README "Response surface and threshold"):
+//! `rollsweep run scenarios/heavy_duty_study.toml --backend cpu --samples 2` then `rollsweep fit`
+//! gives R² ≥ 0.95 for max |LTR| over the unsaturated runs (order 2), a threshold curve that falls
+//! with speed, and a safe speed at 750°; and no run's `ltr_max` comes from the start of the run.
+//!
+//! 240 runs of 30 s simulated (about 150 CPU-s): too slow for every `cargo test`, so it is
+//! ignored by default and run on purpose:
+//! `cargo test --release --test rsm_heavy_duty -- --ignored --nocapture`.
+
+use std::process::Command;
+
+fn rollsweep(args: &[&str]) -> std::process::Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_rollsweep"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run rollsweep");
+    assert!(
+        out.status.success(),
+        "rollsweep {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+#[test]
+#[ignore = "runs the 240-run heavy-duty study (about 150 CPU-s); run with --ignored"]
+fn heavy_duty_study_fit_reaches_r2_095_with_a_falling_threshold_and_a_safe_speed() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    rollsweep(&[
+        "run",
+        "scenarios/heavy_duty_study.toml",
+        "--backend",
+        "cpu",
+        "--samples",
+        "2",
+        "--out",
+        out,
+        "--quiet",
+    ]);
+    let fit = rollsweep(&["fit", out]);
+    let report = String::from_utf8_lossy(&fit.stdout);
+    println!("{report}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("rsm.json")).unwrap())
+            .unwrap();
+
+    let r2 = json["fit"]["r2"].as_f64().unwrap();
+    assert!(r2 >= 0.95, "R² {r2}");
+    assert_eq!(json["counts"]["rows"], 240);
+
+    // The threshold: roots inside the sampled box fall strictly with speed, and there are some.
+    let curve = json["threshold"]["curve"].as_array().unwrap();
+    let inside: Vec<(f64, f64)> = curve
+        .iter()
+        .filter(|p| p["in_region"] == true)
+        .map(|p| {
+            (
+                p["speed_mps"].as_f64().unwrap(),
+                p["crossing"]["value"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    assert!(inside.len() >= 10, "{inside:?}");
+    for w in inside.windows(2) {
+        assert!(
+            w[1].1 < w[0].1,
+            "threshold rises from {:?} to {:?}",
+            w[0],
+            w[1]
+        );
+    }
+    let at10 = json["threshold"]["at_max_sampled"]["crossing"]["value"]
+        .as_f64()
+        .unwrap();
+    let safe = &json["threshold"]["safe_at_max"];
+    let v = safe["crossing"]["value"].as_f64().unwrap();
+    let (lo, hi) = (
+        safe["band_low"].as_f64().unwrap(),
+        safe["band_high"].as_f64().unwrap(),
+    );
+    println!(
+        "R² {r2:.4}; largest safe angle at 10 m/s {at10:.1}° (paper 492°); safe speed at 750° \
+         {v:.2} m/s, band {lo:.2}–{hi:.2} (paper 8.12)"
+    );
+    assert!((5.0..10.0).contains(&v) && lo <= v && v <= hi);
+    assert!(
+        report.contains("largest safe angle at 10 m/s") && report.contains("safe speed at 750°")
+    );
+
+    // No `ltr_max` is the start's: replaying the slowest cells (where the cornering's |LTR| is
+    // smallest), the maximum is reached after the steering starts (20 s).
+    let runs = std::fs::read_to_string(dir.path().join("runs.csv")).unwrap();
+    let mut lines = runs.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let (cs, cv, ca, cl) = (
+        col("sample"),
+        col("speed_mps"),
+        col("swa_deg"),
+        col("ltr_max"),
+    );
+    let trace = dir.path().join("t.csv");
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        if f[cv] != "5" || !["180", "300", "450", "600", "750"].contains(&f[ca]) {
+            continue;
+        }
+        rollsweep(&[
+            "trace",
+            "scenarios/heavy_duty_study.toml",
+            "--speed",
+            f[cv],
+            "--swa",
+            f[ca],
+            "--sample",
+            f[cs],
+            "--backend",
+            "cpu",
+            "--every",
+            "1",
+            "--out",
+            trace.to_str().unwrap(),
+        ]);
+        let text = std::fs::read_to_string(&trace).unwrap();
+        let mut tl = text.lines();
+        let th: Vec<&str> = tl.next().unwrap().split(',').collect();
+        let (it, il) = (
+            th.iter().position(|h| *h == "t_s").unwrap(),
+            th.iter().position(|h| *h == "ltr").unwrap(),
+        );
+        let (mut pre, mut post) = (0.0_f64, 0.0_f64);
+        for row in tl {
+            let r: Vec<&str> = row.split(',').collect();
+            let (t, l): (f64, f64) = (r[it].parse().unwrap(), r[il].parse().unwrap());
+            if t < 20.0 {
+                pre = pre.max(l.abs());
+            } else {
+                post = post.max(l.abs());
+            }
+        }
+        let ltr_max: f64 = f[cl].parse().unwrap();
+        println!(
+            "5 m/s {}° sample {}: ltr_max {ltr_max:.3}; |LTR| ≤ {pre:.3} before 20 s, {post:.3} after",
+            f[ca], f[cs]
+        );
+        assert!(
+            (post - ltr_max).abs() < 1e-12,
+            "the run's maximum is the cornering's"
+        );
+        assert!(pre < post, "straight driving exceeds the cornering");
+    }
+}
