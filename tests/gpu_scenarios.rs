@@ -2,10 +2,13 @@
 //! rules of `tests/gpu_vs_cpu.rs` (tolerance, near-threshold and rounding-sensitive runs).
 //!
 //! The runs spread over the scenario's grid (16 speeds × 16 steering-wheel angles between its
-//! smallest and largest), or, for a single-cell scenario (the curb trip, the jeep launch), over
-//! its drive (lateral speed, launch roll rate) from 0.5 to 1.5 times the file's value. To keep the
-//! test short on lavapipe, a steering input that starts later than 0.5 s is moved to 0.5 s (the
-//! end time with it) and every run is cut at 4 s; roads are four realizations of the scenario's.
+//! smallest and largest) with the sprung CG height ×1.0–1.45 and the road friction ×1.0–1.4
+//! spread across them, or, for a single-cell scenario (the curb trip, the jeep launch), over its
+//! drive (lateral speed, launch roll rate) from 0.1 to 1.5 times the file's value — so that in
+//! every file some runs roll over and some do not (asserted). To keep the test short on
+//! lavapipe, a steering input that starts later than 0.5 s is moved to 0.5 s (the end time with
+//! it), a ramp reaches its amplitude within 1 s, and every run is cut at 4 s; roads are four
+//! realizations of the scenario's.
 
 mod common;
 #[path = "common/gpu_cases.rs"]
@@ -27,6 +30,8 @@ fn shortened(mut p: Params<f64>) -> Params<f64> {
         p.steer_start_s -= shift;
         p.t_end_s -= shift;
     }
+    let amplitude = p.swa_amplitude_rad.abs();
+    p.steer_rate_rps = p.steer_rate_rps.max(amplitude / 1.0);
     p.t_end_s = p.t_end_s.min(T_CAP_S);
     p
 }
@@ -52,17 +57,28 @@ fn scenario_batch(path: &Path) -> (Batch, Vec<Case>) {
     let single_cell = u_lo == u_hi && a_lo == a_hi;
     for k in 0..RUNS {
         let (p, label) = if single_cell {
-            let f = spread(0.5, 1.5, k, RUNS);
+            let f = spread(0.1, 1.5, k, RUNS);
             let mut p = sc.params_for(u_lo, a_lo);
             drive.scale(&mut p, f);
+            if drive == Drive::RollRate {
+                // A sideways launch (the jeep) is also driven by its lateral speed.
+                p.init_lateral_speed_mps *= f;
+            }
             (p, format!("{} drive x{f:.3}", sc.name))
         } else {
             let (i, j) = (k / 16, k % 16);
             let u = spread(u_lo, u_hi, i, 16);
             let a = spread(a_lo, a_hi, j, 16);
+            // CG height and friction spread across the grid (co-prime strides).
+            let cg = 1.0 + 0.45 * ((k * 7) % 16) as f64 / 15.0;
+            let mu = 1.0 + 0.4 * ((k * 11) % 16) as f64 / 15.0;
+            let mut p = sc.params_for(u, a);
+            p.sprung_cg_height_m *= cg;
+            p.road_friction_scale *= mu;
+            p.finalize();
             (
-                sc.params_for(u, a),
-                format!("{} {u:.2} m/s {a:.1}°", sc.name),
+                p,
+                format!("{} {u:.2} m/s {a:.1}° CG x{cg:.2} mu x{mu:.2}", sc.name),
             )
         };
         jobs.push(Job {
@@ -96,6 +112,12 @@ fn gpu_matches_cpu_on_every_bundled_scenario() {
         let (batch, cases) = scenario_batch(path);
         let name = path.file_name().unwrap().to_string_lossy().to_string();
         let a = gpu_cases::compare(gpu, &batch, &cases, &name);
+        assert!(
+            a.rolled() > 0 && a.rolled() < a.runs,
+            "{name}: {} of {} runs roll over in CPU-f64; the spread must give both",
+            a.rolled(),
+            a.runs
+        );
         if a.ok() {
             continue;
         }
