@@ -3,9 +3,9 @@
 //! gives R² ≥ 0.95 for max |LTR| over the unsaturated runs (order 2), a threshold curve that falls
 //! with speed, and a safe speed at 750°; and no run's `ltr_max` comes from the start of the run.
 //!
-//! 240 runs of 30 s simulated (about 150 CPU-s): too slow for every `cargo test`, so it is
-//! ignored by default and run on purpose:
-//! `cargo test --release --test rsm_heavy_duty -- --ignored --nocapture`.
+//! 240 runs of 30 s simulated (about 150 CPU-s, 75–80 s of wall time on two cores): the slowest
+//! test of the suite, kept in it because it is the end-to-end promise.
+//! `cargo test --release --test rsm_heavy_duty -- --nocapture` prints the numbers.
 
 use std::process::Command;
 
@@ -24,7 +24,6 @@ fn rollsweep(args: &[&str]) -> std::process::Output {
 }
 
 #[test]
-#[ignore = "runs the 240-run heavy-duty study (about 150 CPU-s); run with --ignored"]
 fn heavy_duty_study_fit_reaches_r2_095_with_a_falling_threshold_and_a_safe_speed() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().to_str().unwrap();
