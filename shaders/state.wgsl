@@ -35,9 +35,11 @@ struct State {
     margin: f32,
     fz: array<f32, N_FZ>,
     swa: f32,
+    // Steps taken: the clock is `t = steps * dt` (no accumulated rounding; `State::steps`).
+    steps: f32,
     // `_pad[0]` holds the pivot normal force of the last start-of-step evaluation (step.rs,
     // `y_normal_store`); the rest is padding.
-    _pad: array<f32, 3>,
+    _pad: array<f32, 2>,
 }
 
 // The state of this invocation's vehicle: loaded from the storage buffer at the start of a

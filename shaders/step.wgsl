@@ -578,7 +578,8 @@ fn step() {
         }
         stage = stage + 1u;
     }
-    st.t = t + dt;
+    st.steps = st.steps + 1.0;
+    st.t = st.steps * dt;
     if !dyn_is_finite(st.y) {
         st.status = f32(STATUS_NON_FINITE);
         st.non_finite_t = st.t;

@@ -6,7 +6,13 @@
 //! - per-run maxima (`ltr_max`, `roll_max_deg`, `ay_max_mps2`) of the backend and of CPU-f32
 //!   within `|x − y| ≤ max(1e-3·|x|, 1e-4)`;
 //! - rollover verdicts of the backend and of CPU-f64 equal on ≥ 99.5 % of runs;
-//! - lift-off and rollover times within two time steps of both CPU paths where both have them;
+//! - lift-off and rollover times within two time steps of CPU-f32 where both have them (against
+//!   CPU-f64 the differences are reported, not judged: over tens of seconds f32 itself drifts from
+//!   f64 by more than that — 18 steps for a first-wheel lift-off after 24 s on a rough road —
+//!   which says nothing about the GPU; the tests, whose runs are short, assert both);
+//! - the roll angle of a frozen rollover is that of the step that crossed the rollover angle: where
+//!   the tested and the CPU-f32 rollover times differ (by the allowed step or two), `roll_max_deg`
+//!   differs by that many steps' roll and is judged by the rollover time instead;
 //! - exempt: a run *near a threshold*, i.e. whose CPU-f64 lift-off or rollover verdict changes
 //!   with its drive (steering-wheel amplitude; initial roll rate of a tipping launch; initial
 //!   lateral speed of a curb trip) scaled by 0.98 or 1.02. Only those may differ in verdict.
@@ -178,6 +184,9 @@ pub struct Agreement {
     pub suspects: usize,
     pub near: usize,
     pub sensitive: usize,
+    /// Frozen rollovers whose crossing step differs from CPU-f32's (roll maximum judged by the
+    /// rollover time).
+    pub crossing: usize,
     /// Largest relative tested vs CPU-f32 difference of each maximum over the runs the strict
     /// tolerance applies to, and the run.
     pub worst_strict: [(f64, usize); 3],
@@ -246,8 +255,9 @@ impl Agreement {
         let _ = writeln!(
             s,
             "{} runs outside the strict tolerance: {} within 2 % of a threshold (exempt), {} with \
-             rounding-sensitive maxima",
-            self.suspects, self.near, self.sensitive
+             rounding-sensitive maxima, {} frozen rollovers one or two steps apart (roll maximum \
+             judged by the rollover time)",
+            self.suspects, self.near, self.sensitive, self.crossing
         );
         for (q, name) in MAXIMA.iter().enumerate() {
             let (r, i) = self.worst_strict[q];
@@ -273,8 +283,8 @@ impl Agreement {
         let d = self.worst_dt;
         let _ = writeln!(
             s,
-            "largest event-time differences (time steps; allowed 2): lift-off {:.1} / rollover \
-             {:.1} vs f32, lift-off {:.1} / rollover {:.1} vs f64",
+            "largest event-time differences (time steps): lift-off {:.1} / rollover {:.1} vs f32 \
+             (allowed 2), lift-off {:.1} / rollover {:.1} vs f64 (reported)",
             d[0], d[1], d[2], d[3]
         );
         for x in &self.disagreements {
@@ -434,8 +444,6 @@ pub fn compare(
         [
             (c32[i].lift_off_s, g[i].lift_off_s),
             (c32[i].rollover_s, g[i].rollover_s),
-            (c64[i].lift_off_s, g[i].lift_off_s),
-            (c64[i].rollover_s, g[i].rollover_s),
         ]
         .iter()
         .all(|(a, b)| match (a, b) {
@@ -443,11 +451,20 @@ pub fn compare(
             _ => true,
         })
     };
+    // A frozen rollover whose crossing step differs: its roll maximum is that step's roll.
+    let crossing_differs = |i: usize| {
+        let frozen = batch.jobs[i].params.follow_rollover <= 0.0;
+        match (c32[i].rollover_s, g[i].rollover_s) {
+            (Some(a), Some(b)) => frozen && (a - b).abs() > 0.5 * batch.jobs[i].params.dt_s,
+            _ => false,
+        }
+    };
     let maxima_ok = |i: usize| {
         maxima(&c32[i])
             .iter()
             .zip(maxima(&g[i]))
-            .all(|(x, y)| close(*x, y))
+            .enumerate()
+            .all(|(q, (x, y))| close(*x, y) || (q == 1 && crossing_differs(i)))
     };
     let suspects: Vec<usize> = (0..n)
         .filter(|&i| g[i].rollover != c64[i].rollover || !maxima_ok(i) || !times_ok(i))
@@ -499,6 +516,7 @@ pub fn compare(
     let mut worst_sensitive = 0.0f64;
     let mut worst_dt = [0.0f64; 4];
     let mut lifted = 0;
+    let mut crossing_n = 0;
     for i in 0..n {
         let (go, fo, ro) = (&g[i], &c32[i], &c64[i]);
         let label = &labels[i];
@@ -531,6 +549,10 @@ pub fn compare(
             spreads.is_some_and(|s| maxima(fo).iter().zip(s).any(|(x, d)| !close(*x, x + d)));
         sensitive_n += sensitive as usize;
         for (q, (x, y)) in maxima(fo).into_iter().zip(maxima(go)).enumerate() {
+            if q == 1 && crossing_differs(i) {
+                crossing_n += 1;
+                continue;
+            }
             if sensitive {
                 let s = spreads.unwrap()[q];
                 worst_sensitive = worst_sensitive.max((x - y).abs() / s.max(1e-12));
@@ -561,7 +583,7 @@ pub fn compare(
         {
             if let (Some(a), Some(b)) = (a, b) {
                 worst_dt[k] = worst_dt[k].max((a - b).abs() / dt);
-                if (a - b).abs() > 2.0 * dt + 1e-9 {
+                if k < 2 && (a - b).abs() > 2.0 * dt + 1e-9 {
                     failures.push(format!("{label}: {name}: CPU {a} s vs tested {b} s"));
                 }
             }
@@ -577,6 +599,7 @@ pub fn compare(
         suspects: suspects.len(),
         near: near.iter().filter(|x| **x).count(),
         sensitive: sensitive_n,
+        crossing: crossing_n,
         worst_strict,
         worst_sensitive,
         worst_dt,

@@ -118,7 +118,7 @@ fn gpu_matches_cpu_on_every_bundled_scenario() {
             a.rolled(),
             a.runs
         );
-        if a.ok() {
+        if gpu_cases::agrees(&a) {
             continue;
         }
         bad.push(name);

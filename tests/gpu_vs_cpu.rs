@@ -15,6 +15,10 @@
 //! CPU's can match those to 1e-3. For them the GPU must stay within three times that one-ulp
 //! spread instead (verdicts and event times are checked as for every run).
 //!
+//! A frozen rollover whose crossing step differs between the GPU and CPU-f32 (allowed: two steps)
+//! has a roll maximum one step's roll apart; it is judged by the rollover time. Event times are
+//! held to two steps of CPU-f32 and, these runs being short, of CPU-f64 too (`gpu_cases::agrees`).
+//!
 //! Without an adapter the GPU tests print `SKIPPED: no adapter: <reason>` and return; with
 //! `ROLLSWEEP_REQUIRE_GPU=1` (set it in CI, where lavapipe is installed) they fail instead.
 

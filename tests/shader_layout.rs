@@ -193,7 +193,7 @@ fn shared_structs_have_the_rust_layout_field_by_field() {
             y, t, phase, pivot_side, pivot_radius_m, pivot_alpha_touch, pivot_body_roll0,
             pivot_alpha0, pivot_inertia, maneuver_stage, maneuver_t_rev, contact_v0, ltr_max,
             roll_max, ay_max, lift_off_t, rollover_t, boundary_t, fb_roll_max, status,
-            non_finite_t, ay, ltr, margin, fz, swa, _pad),
+            non_finite_t, ay, ltr, margin, fz, swa, steps, _pad),
     );
     check_struct(
         &module,

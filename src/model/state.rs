@@ -159,8 +159,12 @@ pub struct State<R> {
     pub fz: [R; 2 * MAX_AXLES],
     /// Last steering-wheel angle, rad (trace).
     pub swa: R,
-    /// Padding.
-    pub _pad: [R; 3],
+    /// Steps taken (an exact integer in f32 up to 2²⁴): the clock is `t = steps · dt`, so that an
+    /// f32 run does not accumulate the rounding of 30 000 additions of dt (3 ms at 25 s).
+    pub steps: R,
+    /// `_pad[0]`: the pivot normal force of the last start-of-step evaluation (`y_normal_store`);
+    /// `_pad[1]`: padding.
+    pub _pad: [R; 2],
 }
 
 // SAFETY: every field is `R` or an array of `R` and the struct is repr(C): no padding, any bit
@@ -200,7 +204,8 @@ impl<R: Real> Default for State<R> {
             margin: R::zero(),
             fz: [R::zero(); 2 * MAX_AXLES],
             swa: R::zero(),
-            _pad: [R::zero(); 3],
+            steps: R::zero(),
+            _pad: [R::zero(); 2],
         }
     }
 }

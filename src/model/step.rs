@@ -244,7 +244,8 @@ pub fn step<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) {
         finite &= v.is_finite();
         st.y[i] = v;
     }
-    st.t = t + dt;
+    st.steps = st.steps + R::one();
+    st.t = st.steps * dt;
     if !finite {
         st.status = R::c(status::NON_FINITE as f64);
         st.non_finite_t = st.t;

@@ -270,7 +270,14 @@ pub fn compare(gpu: &Gpu, batch: &Batch, cases: &[Case], what: &str) -> Agreemen
     a
 }
 
-/// The agreement the issue asks for: verdicts equal on ≥ 99.5 % of runs, nothing else failing.
+/// The agreement the issue asks for: verdicts equal on ≥ 99.5 % of runs, nothing else failing,
+/// and — these runs being short — event times within two steps of CPU-f64 too (`validate`
+/// reports those; over long runs f32 itself drifts from f64 by more).
+pub fn agrees(a: &Agreement) -> bool {
+    a.ok() && a.worst_dt[2] <= 2.0 + 1e-6 && a.worst_dt[3] <= 2.0 + 1e-6
+}
+
+/// [`agrees`], with the reasons when not.
 pub fn assert_agreement(a: &Agreement, what: &str) {
     assert!(
         a.verdicts_equal() as f64 >= 0.995 * a.runs as f64,
@@ -283,5 +290,11 @@ pub fn assert_agreement(a: &Agreement, what: &str) {
         "{what}: {} failures:\n{}",
         a.failures.len(),
         a.failures.join("\n")
+    );
+    assert!(
+        agrees(a),
+        "{what}: event times vs CPU-f64 beyond two steps: lift-off {} / rollover {} steps",
+        a.worst_dt[2],
+        a.worst_dt[3]
     );
 }
