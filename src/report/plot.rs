@@ -452,6 +452,45 @@ pub fn probability_map(m: &ProbabilityMap) -> Result<String, PlotError> {
     Ok(finish(buf, &dashes))
 }
 
+/// A chart with a light grid, tick labels and axis titles on `area` — the frame the contour and
+/// residual plots share.
+fn gridded_chart<'a, 'b>(
+    area: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
+    title: &str,
+    (x_label, y_label): (&str, &str),
+    xr: (f64, f64),
+    yr: (f64, f64),
+    y_label_area: u32,
+) -> Result<
+    ChartContext<
+        'a,
+        SVGBackend<'b>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    PlotError,
+> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, font(TITLE_PX))
+        .margin(12)
+        .margin_right(24)
+        .x_label_area_size(58)
+        .y_label_area_size(y_label_area)
+        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+    let (fx, fy) = (ticks(xr), ticks(yr));
+    chart
+        .configure_mesh()
+        .light_line_style(RGBColor(238, 238, 238))
+        .bold_line_style(RGBColor(220, 220, 220))
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style(font(LABEL_PX))
+        .axis_desc_style(font(DESC_PX))
+        .draw()?;
+    Ok(chart)
+}
+
 /// The contour plot of the fitted surface as SVG.
 pub fn contour_plot(c: &ContourPlot) -> Result<String, PlotError> {
     let (w, h) = (1000u32, 740u32);
@@ -462,25 +501,7 @@ pub fn contour_plot(c: &ContourPlot) -> Result<String, PlotError> {
         root.fill(&WHITE)?;
         let (top, bottom) = root.split_vertically(h - 70);
         let (xr, yr) = (c.x_range, c.y_range);
-        let mut chart = ChartBuilder::on(&top)
-            .caption(&c.title, font(TITLE_PX))
-            .margin(12)
-            .margin_right(24)
-            .x_label_area_size(58)
-            .y_label_area_size(82)
-            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-        let (fx, fy) = (ticks(xr), ticks(yr));
-        chart
-            .configure_mesh()
-            .light_line_style(RGBColor(238, 238, 238))
-            .bold_line_style(RGBColor(220, 220, 220))
-            .x_label_formatter(&fx)
-            .y_label_formatter(&fy)
-            .x_desc(&c.x_label)
-            .y_desc(&c.y_label)
-            .label_style(font(LABEL_PX))
-            .axis_desc_style(font(DESC_PX))
-            .draw()?;
+        let mut chart = gridded_chart(&top, &c.title, (&c.x_label, &c.y_label), xr, yr, 82)?;
         let (lmin, lmax) = c
             .contours
             .iter()
@@ -621,25 +642,7 @@ pub fn residual_plot(r: &ResidualPlot) -> Result<String, PlotError> {
         let emax = r.points.iter().fold(2.5 * r.sigma, |a, p| a.max(p.1.abs()));
         let xr = padded(fmin, fmax, 0.05);
         let yr = (-1.1 * emax, 1.1 * emax);
-        let mut chart = ChartBuilder::on(&top)
-            .caption(&r.title, font(TITLE_PX))
-            .margin(12)
-            .margin_right(24)
-            .x_label_area_size(58)
-            .y_label_area_size(90)
-            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-        let (fx, fy) = (ticks(xr), ticks(yr));
-        chart
-            .configure_mesh()
-            .light_line_style(RGBColor(238, 238, 238))
-            .bold_line_style(RGBColor(220, 220, 220))
-            .x_label_formatter(&fx)
-            .y_label_formatter(&fy)
-            .x_desc(&r.x_label)
-            .y_desc(&r.y_label)
-            .label_style(font(LABEL_PX))
-            .axis_desc_style(font(DESC_PX))
-            .draw()?;
+        let mut chart = gridded_chart(&top, &r.title, (&r.x_label, &r.y_label), xr, yr, 90)?;
         let zero = Line {
             label: String::new(),
             style: LineStyle::solid(BLACK_RGB, 1),
