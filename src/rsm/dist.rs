@@ -121,31 +121,39 @@ pub fn gamma_q(a: f64, x: f64) -> f64 {
         1.0 - sum * ln_front.exp()
     } else {
         // Continued fraction for Q (modified Lentz).
-        const TINY: f64 = 1e-300;
-        let mut b = x + 1.0 - a;
-        let mut c = 1.0 / TINY;
-        let mut d = 1.0 / b;
-        let mut h = d;
-        for i in 1..10_000 {
-            let an = -(i as f64) * (i as f64 - a);
-            b += 2.0;
-            d = an * d + b;
-            if d.abs() < TINY {
-                d = TINY;
-            }
-            c = b + an / c;
-            if c.abs() < TINY {
-                c = TINY;
-            }
-            d = 1.0 / d;
-            let del = d * c;
-            h *= del;
-            if (del - 1.0).abs() < 1e-16 {
-                break;
-            }
-        }
+        let h = gamma_q_fraction(a, x);
         ln_front.exp() * h
     }
+}
+
+/// The continued fraction of `Q(a, x) = e^{−x} x^a / Γ(a) · h` (modified Lentz, Numerical Recipes
+/// §6.2), for x > a + 1 where it converges fast: returns `h`. Shared with the normal CDF of the
+/// sampling code (`sweep::dist`, a = 1/2).
+pub fn gamma_q_fraction(a: f64, x: f64) -> f64 {
+    const TINY: f64 = 1e-300;
+    let mut b = x + 1.0 - a;
+    let mut c = 1.0 / TINY;
+    let mut d = 1.0 / b;
+    let mut h = d;
+    for i in 1..10_000 {
+        let an = -(i as f64) * (i as f64 - a);
+        b += 2.0;
+        d = an * d + b;
+        if d.abs() < TINY {
+            d = TINY;
+        }
+        c = b + an / c;
+        if c.abs() < TINY {
+            c = TINY;
+        }
+        d = 1.0 / d;
+        let del = d * c;
+        h *= del;
+        if (del - 1.0).abs() < 1e-16 {
+            break;
+        }
+    }
+    h
 }
 
 /// Two-sided p-value of Student's t with `df` degrees of freedom: `P(|T| > |t|)`.

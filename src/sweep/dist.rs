@@ -303,30 +303,7 @@ fn erfc_nonneg(x: f64) -> f64 {
         1.0 - sum * (-z).exp() * x / PI.sqrt()
     } else {
         // Q(1/2, z) by Lentz's continued fraction.
-        const TINY: f64 = 1e-300;
-        let a = 0.5;
-        let mut b = z + 1.0 - a;
-        let mut c = 1.0 / TINY;
-        let mut d = 1.0 / b;
-        let mut h = d;
-        for i in 1..300 {
-            let an = -(i as f64) * (i as f64 - a);
-            b += 2.0;
-            d = an * d + b;
-            if d.abs() < TINY {
-                d = TINY;
-            }
-            c = b + an / c;
-            if c.abs() < TINY {
-                c = TINY;
-            }
-            d = 1.0 / d;
-            let del = d * c;
-            h *= del;
-            if (del - 1.0).abs() < 1e-16 {
-                break;
-            }
-        }
+        let h = crate::rsm::dist::gamma_q_fraction(0.5, z);
         (-z).exp() * x / PI.sqrt() * h
     }
 }
