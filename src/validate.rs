@@ -471,10 +471,13 @@ pub fn compare(
         .collect();
     // Near a threshold: the CPU-f64 verdicts change with the drive ×0.98 or ×1.02.
     let cpu = Cpu::default();
-    let ones = vec![1.0; suspects.len()];
     let scaled = |f: f64| {
-        let factor: Vec<f64> = ones.iter().map(|x| x * f).collect();
-        cpu.outcomes(&sub_batch(batch, drives, &suspects, &factor))
+        cpu.outcomes(&sub_batch(
+            batch,
+            drives,
+            &suspects,
+            &vec![f; suspects.len()],
+        ))
     };
     let (lo_s, hi_s) = (scaled(0.98), scaled(1.02));
     let mut near = vec![false; n];
