@@ -160,7 +160,7 @@ pub struct State<R> {
     /// Last steering-wheel angle, rad (trace).
     pub swa: R,
     /// Steps taken (an exact integer in f32 up to 2²⁴): the clock is `t = steps · dt`, so that an
-    /// f32 run does not accumulate the rounding of 30 000 additions of dt (3 ms at 25 s).
+    /// f32 run does not accumulate the rounding of 30 000 additions of dt (2.1 ms at 25 s).
     pub steps: R,
     /// `_pad[0]`: the pivot normal force of the last start-of-step evaluation (`y_normal_store`);
     /// `_pad[1]`: padding.
