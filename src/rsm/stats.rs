@@ -12,7 +12,7 @@
 //!   degrees of freedom (m distinct settings), SS_lof = RSS − SS_pe on m − p, F = MS_lof/MS_pe
 //!   (Montgomery, *Design and Analysis of Experiments*, §10.4).
 
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 
 use nalgebra::DVector;
 use serde::Serialize;
@@ -90,8 +90,12 @@ pub struct SurfaceFit {
 }
 
 /// Number of distinct settings and the pure-error sum of squares and degrees of freedom.
+///
+/// The groups are summed in the order of their settings' bits (an ordered map), so the same runs
+/// give the same bytes on every call: a hash map's order, new on every call, changed the last
+/// digits of the sum from one `fit` to the next.
 pub fn pure_error(xs: &[[f64; 2]], y: &[f64]) -> (usize, f64, usize) {
-    let mut groups: HashMap<[u64; 2], Vec<f64>> = HashMap::new();
+    let mut groups: BTreeMap<[u64; 2], Vec<f64>> = BTreeMap::new();
     for (x, v) in xs.iter().zip(y) {
         groups
             .entry([x[0].to_bits(), x[1].to_bits()])
@@ -299,5 +303,36 @@ fn degree_name(d: u32) -> String {
         2 => "Degree 2 terms".into(),
         3 => "Degree 3 terms".into(),
         _ => format!("Degree {d} terms"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::pure_error;
+
+    #[test]
+    fn pure_error_gives_the_same_bits_on_every_call() {
+        // 40 settings × 3 replicates with responses of very different sizes, so that the order
+        // in which the groups are added changes the last bits of the sum.
+        let mut xs = Vec::new();
+        let mut y = Vec::new();
+        for i in 0..40 {
+            for r in 0..3 {
+                xs.push([i as f64 * 0.37, (i % 7) as f64]);
+                y.push(10f64.powi(i % 9 - 4) * (1.0 + 0.1 * r as f64) + 0.01 * i as f64);
+            }
+        }
+        let first = pure_error(&xs, &y);
+        assert_eq!((first.0, first.2), (40, 80));
+        for _ in 0..50 {
+            let again = pure_error(&xs, &y);
+            assert_eq!(
+                again.1.to_bits(),
+                first.1.to_bits(),
+                "{} vs {}",
+                again.1,
+                first.1
+            );
+        }
     }
 }
