@@ -1,13 +1,13 @@
-// Per-vehicle parameters: the WGSL twin of `src/model/params.rs` and of `TireCoeffs` in
-// `src/model/tire.rs`. Field for field the Rust `#[repr(C)]` structs `AxleParams<f32>`,
-// `BodyPoint<f32>`, `TireCoeffs<f32>` and `Params<f32>`: every field is one f32 (or an array of
+// Per-vehicle parameters: the WGSL twin of `src/model/params.rs`. Field for field the Rust
+// `#[repr(C)]` structs `AxleParams<f32>`, `BodyPoint<f32>` and `Params<f32>` (`TireCoeffs<f32>`
+// is generated into the header): every field is one f32 (or an array of
 // f32 / of these structs), so the storage layout is packed with 4-byte alignment and no padding,
 // exactly as in Rust. `tests/shader_layout.rs` checks every size and offset by name with naga.
 //
 // Counts and flags are small exact integers stored as f32, as in Rust. Units and meanings are
 // documented on the Rust fields; only the names are repeated here.
 //
-// Needs the generated header (MAX_AXLES, MAX_TABLE, N_BODY_POINTS, ...).
+// Needs the generated header (MAX_AXLES, MAX_TABLE, N_BODY_POINTS, TireCoeffs, ...).
 
 struct AxleParams {
     x_m: f32,
@@ -53,71 +53,8 @@ struct BodyPoint {
     active_: f32,
 }
 
-struct TireCoeffs {
-    // [VERTICAL], [DIMENSION]
-    fnomin: f32,
-    unloaded_radius: f32,
-    vertical_stiffness: f32,
-    vertical_damping: f32,
-    // [LATERAL_COEFFICIENTS]
-    pcy1: f32,
-    pdy1: f32,
-    pdy2: f32,
-    pdy3: f32,
-    pey1: f32,
-    pey2: f32,
-    pey3: f32,
-    pey4: f32,
-    pky1: f32,
-    pky2: f32,
-    pky3: f32,
-    phy1: f32,
-    phy2: f32,
-    phy3: f32,
-    pvy1: f32,
-    pvy2: f32,
-    pvy3: f32,
-    pvy4: f32,
-    // [LONGITUDINAL_COEFFICIENTS]
-    pcx1: f32,
-    pdx1: f32,
-    pdx2: f32,
-    pdx3: f32,
-    pex1: f32,
-    pex2: f32,
-    pex3: f32,
-    pex4: f32,
-    pkx1: f32,
-    pkx2: f32,
-    pkx3: f32,
-    phx1: f32,
-    phx2: f32,
-    pvx1: f32,
-    pvx2: f32,
-    // [SCALING_COEFFICIENTS]
-    lfzo: f32,
-    lcx: f32,
-    lmux: f32,
-    lex: f32,
-    lkx: f32,
-    lhx: f32,
-    lvx: f32,
-    lcy: f32,
-    lmuy: f32,
-    ley: f32,
-    lky: f32,
-    lhy: f32,
-    lvy: f32,
-    // [*_RANGE]: valid input ranges (tire.rs `limit_inputs`)
-    kpumin: f32,
-    kpumax: f32,
-    alpmin: f32,
-    alpmax: f32,
-    cammin: f32,
-    cammax: f32,
-    fzmin: f32,
-    fzmax: f32,
-}
+// `TireCoeffs` is generated from the Rust coefficient table (`pac2002_table!` in
+// src/model/tire.rs) into the header by src/backend/gpu/shader.rs.
 
 struct Params {
     // ---- vehicle body ----

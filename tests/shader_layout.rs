@@ -43,7 +43,7 @@ fn every_prefix_of_the_shader_files_parses_and_validates() {
 use rollsweep::backend::gpu::layout::{Control, Counter, Outcome32, RoadEntry};
 use rollsweep::model::params::{AxleParams, BodyPoint, Params};
 use rollsweep::model::state::State;
-use rollsweep::model::tire::TireCoeffs;
+use rollsweep::model::tire::{TireCoeffs, TIRE_COEFFS};
 
 /// One Rust field: name, byte offset, byte size.
 type Field = (&'static str, usize, usize);
@@ -154,17 +154,25 @@ fn shared_structs_have_the_rust_layout_field_by_field() {
         "BodyPoint",
         rust_layout!(BodyPoint<f32>; y_m, z_m, is_wheel, active),
     );
+    // The tire struct is generated from the coefficient table: its fields are the table's names,
+    // each one f32 at its position.
+    let tire_fields: Vec<Field> = TIRE_COEFFS
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (c.name, 4 * i, 4))
+        .collect();
     check_struct(
         &module,
         &layouter,
         "TireCoeffs",
-        rust_layout!(TireCoeffs<f32>;
-            fnomin, unloaded_radius, vertical_stiffness, vertical_damping, pcy1, pdy1, pdy2, pdy3,
-            pey1, pey2, pey3, pey4, pky1, pky2, pky3, phy1, phy2, phy3, pvy1, pvy2, pvy3, pvy4,
-            pcx1, pdx1, pdx2, pdx3, pex1, pex2, pex3, pex4, pkx1, pkx2, pkx3, phx1, phx2, pvx1,
-            pvx2, lfzo, lcx, lmux, lex, lkx, lhx, lvx, lcy, lmuy, ley, lky, lhy, lvy, kpumin,
-            kpumax, alpmin, alpmax, cammin, cammax, fzmin, fzmax),
+        (std::mem::size_of::<TireCoeffs<f32>>(), tire_fields),
     );
+    // … and the Rust struct's fields are at those positions too.
+    let c = TireCoeffs::<f32>::from_fn(|line| {
+        TIRE_COEFFS.iter().position(|l| l == line).unwrap() as f32
+    });
+    let words: &[f32] = bytemuck::cast_slice(std::slice::from_ref(&c));
+    assert!(words.iter().enumerate().all(|(i, w)| *w == i as f32));
     check_struct(
         &module,
         &layouter,

@@ -30,148 +30,203 @@
 use crate::model::lane;
 use crate::model::Real;
 
-/// Magic Formula coefficients of one tire: the pure-slip part of a PAC2002 (MF 5.2) property file,
-/// plus the vertical properties and dimensions the vehicle model needs.
+/// The PAC2002 coefficient table: the one list of the [`TireCoeffs`] fields, each with its doc,
+/// its `.tir` section and key, and its value when the key is absent (`None`: required). Every
+/// place that lists the coefficients is generated from it: the struct and its cast here, the
+/// `.tir` reader's key list and lookups (`scenario::tir`), the scenario's inline tire table
+/// (`scenario::file::TireFile`) and the WGSL `TireCoeffs` struct (`backend::gpu::shader`).
 ///
-/// Every field is `R`, in declaration order, so the struct has no padding and one layout serves f32
-/// (mirrored in WGSL) and f64. Field names are the `.tir` keys in snake case; the doc of each says
-/// what it is and its unit (`dfz = (Fz − Fz0')/Fz0'` is the normalized load change, `Fz0' =
-/// FNOMIN·LFZO`). `Default` is all zeros, the GPU's zero-initialised value, not a usable tire: take
-/// [`TireCoeffs::pac2002_example`] or parse a `.tir` file (`scenario::tir`). The camber scaling
-/// factors `LGAX`/`LGAY` are not fields: they are 1.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default)]
-pub struct TireCoeffs<R> {
-    // ---- [VERTICAL], [DIMENSION] ----
-    /// `FNOMIN`: nominal (rated) wheel load Fz0, N.
-    pub fnomin: R,
-    /// `UNLOADED_RADIUS`: free tire radius R0, m.
-    pub unloaded_radius: R,
-    /// `VERTICAL_STIFFNESS`: radial stiffness of the tire, N/m.
-    pub vertical_stiffness: R,
-    /// `VERTICAL_DAMPING`: radial damping of the tire, N·s/m.
-    pub vertical_damping: R,
+/// `pac2002_table!(then)` calls the macro `then` with the lines
+/// `/// doc` `field: "SECTION" "KEY" => default,`. Adding a coefficient is one line here (and its
+/// use in the equations).
+macro_rules! pac2002_table {
+    ($then:ident) => {
+        $then! {
+            /// `FNOMIN`: nominal (rated) wheel load Fz0, N.
+            fnomin: "VERTICAL" "FNOMIN" => None,
+            /// `UNLOADED_RADIUS`: free tire radius R0, m.
+            unloaded_radius: "DIMENSION" "UNLOADED_RADIUS" => None,
+            /// `VERTICAL_STIFFNESS`: radial stiffness of the tire, N/m.
+            vertical_stiffness: "VERTICAL" "VERTICAL_STIFFNESS" => Some(0.0),
+            /// `VERTICAL_DAMPING`: radial damping of the tire, N·s/m.
+            vertical_damping: "VERTICAL" "VERTICAL_DAMPING" => Some(0.0),
+            /// `PCY1`: shape factor Cy of the lateral force, –.
+            pcy1: "LATERAL_COEFFICIENTS" "PCY1" => None,
+            /// `PDY1`: lateral friction μy at the nominal load, –.
+            pdy1: "LATERAL_COEFFICIENTS" "PDY1" => None,
+            /// `PDY2`: variation of μy with load (per unit dfz), –.
+            pdy2: "LATERAL_COEFFICIENTS" "PDY2" => Some(0.0),
+            /// `PDY3`: variation of μy with camber squared, 1/rad².
+            pdy3: "LATERAL_COEFFICIENTS" "PDY3" => Some(0.0),
+            /// `PEY1`: lateral curvature Ey at the nominal load, –.
+            pey1: "LATERAL_COEFFICIENTS" "PEY1" => Some(0.0),
+            /// `PEY2`: variation of Ey with load (per unit dfz), –.
+            pey2: "LATERAL_COEFFICIENTS" "PEY2" => Some(0.0),
+            /// `PEY3`: zero-order camber dependency of Ey (asymmetry with the sign of αy), –.
+            pey3: "LATERAL_COEFFICIENTS" "PEY3" => Some(0.0),
+            /// `PEY4`: variation of Ey with camber, 1/rad.
+            pey4: "LATERAL_COEFFICIENTS" "PEY4" => Some(0.0),
+            /// `PKY1`: maximum of the cornering stiffness Ky/Fz0', 1/rad (negative in ISO/TYDEX sets).
+            pky1: "LATERAL_COEFFICIENTS" "PKY1" => None,
+            /// `PKY2`: load at which Ky reaches its maximum, in units of Fz0', –.
+            pky2: "LATERAL_COEFFICIENTS" "PKY2" => None,
+            /// `PKY3`: variation of Ky/Fz0' with |camber|, 1/rad.
+            pky3: "LATERAL_COEFFICIENTS" "PKY3" => Some(0.0),
+            /// `PHY1`: horizontal shift SHy at the nominal load, rad.
+            phy1: "LATERAL_COEFFICIENTS" "PHY1" => Some(0.0),
+            /// `PHY2`: variation of SHy with load (per unit dfz), rad.
+            phy2: "LATERAL_COEFFICIENTS" "PHY2" => Some(0.0),
+            /// `PHY3`: variation of SHy with camber, rad/rad.
+            phy3: "LATERAL_COEFFICIENTS" "PHY3" => Some(0.0),
+            /// `PVY1`: vertical shift SVy/Fz at the nominal load, –.
+            pvy1: "LATERAL_COEFFICIENTS" "PVY1" => Some(0.0),
+            /// `PVY2`: variation of SVy/Fz with load (per unit dfz), –.
+            pvy2: "LATERAL_COEFFICIENTS" "PVY2" => Some(0.0),
+            /// `PVY3`: variation of SVy/Fz with camber, 1/rad.
+            pvy3: "LATERAL_COEFFICIENTS" "PVY3" => Some(0.0),
+            /// `PVY4`: variation of SVy/Fz with camber and load, 1/rad.
+            pvy4: "LATERAL_COEFFICIENTS" "PVY4" => Some(0.0),
+            /// `PCX1`: shape factor Cx of the longitudinal force, –.
+            pcx1: "LONGITUDINAL_COEFFICIENTS" "PCX1" => Some(0.0),
+            /// `PDX1`: longitudinal friction μx at the nominal load, –.
+            pdx1: "LONGITUDINAL_COEFFICIENTS" "PDX1" => Some(0.0),
+            /// `PDX2`: variation of μx with load (per unit dfz), –.
+            pdx2: "LONGITUDINAL_COEFFICIENTS" "PDX2" => Some(0.0),
+            /// `PDX3`: variation of μx with camber squared, 1/rad².
+            pdx3: "LONGITUDINAL_COEFFICIENTS" "PDX3" => Some(0.0),
+            /// `PEX1`: longitudinal curvature Ex at the nominal load, –.
+            pex1: "LONGITUDINAL_COEFFICIENTS" "PEX1" => Some(0.0),
+            /// `PEX2`: variation of Ex with load (per unit dfz), –.
+            pex2: "LONGITUDINAL_COEFFICIENTS" "PEX2" => Some(0.0),
+            /// `PEX3`: variation of Ex with load squared (per unit dfz²), –.
+            pex3: "LONGITUDINAL_COEFFICIENTS" "PEX3" => Some(0.0),
+            /// `PEX4`: factor in Ex while driving (asymmetry with the sign of κx), –.
+            pex4: "LONGITUDINAL_COEFFICIENTS" "PEX4" => Some(0.0),
+            /// `PKX1`: longitudinal slip stiffness Kx/Fz at the nominal load, –.
+            pkx1: "LONGITUDINAL_COEFFICIENTS" "PKX1" => Some(0.0),
+            /// `PKX2`: variation of Kx/Fz with load (per unit dfz), –.
+            pkx2: "LONGITUDINAL_COEFFICIENTS" "PKX2" => Some(0.0),
+            /// `PKX3`: exponent in Kx/Fz with load (per unit dfz), –.
+            pkx3: "LONGITUDINAL_COEFFICIENTS" "PKX3" => Some(0.0),
+            /// `PHX1`: horizontal shift SHx at the nominal load, –.
+            phx1: "LONGITUDINAL_COEFFICIENTS" "PHX1" => Some(0.0),
+            /// `PHX2`: variation of SHx with load (per unit dfz), –.
+            phx2: "LONGITUDINAL_COEFFICIENTS" "PHX2" => Some(0.0),
+            /// `PVX1`: vertical shift SVx/Fz at the nominal load, –.
+            pvx1: "LONGITUDINAL_COEFFICIENTS" "PVX1" => Some(0.0),
+            /// `PVX2`: variation of SVx/Fz with load (per unit dfz), –.
+            pvx2: "LONGITUDINAL_COEFFICIENTS" "PVX2" => Some(0.0),
+            /// `LFZO`: scale of the nominal load Fz0, –.
+            lfzo: "SCALING_COEFFICIENTS" "LFZO" => Some(1.0),
+            /// `LCX`: scale of the Fx shape factor, –.
+            lcx: "SCALING_COEFFICIENTS" "LCX" => Some(1.0),
+            /// `LMUX`: scale of the Fx peak friction μx, –.
+            lmux: "SCALING_COEFFICIENTS" "LMUX" => Some(1.0),
+            /// `LEX`: scale of the Fx curvature factor, –.
+            lex: "SCALING_COEFFICIENTS" "LEX" => Some(1.0),
+            /// `LKX`: scale of the longitudinal slip stiffness, –.
+            lkx: "SCALING_COEFFICIENTS" "LKX" => Some(1.0),
+            /// `LHX`: scale of the Fx horizontal shift, –.
+            lhx: "SCALING_COEFFICIENTS" "LHX" => Some(1.0),
+            /// `LVX`: scale of the Fx vertical shift, –.
+            lvx: "SCALING_COEFFICIENTS" "LVX" => Some(1.0),
+            /// `LCY`: scale of the Fy shape factor, –.
+            lcy: "SCALING_COEFFICIENTS" "LCY" => Some(1.0),
+            /// `LMUY`: scale of the Fy peak friction μy, –.
+            lmuy: "SCALING_COEFFICIENTS" "LMUY" => Some(1.0),
+            /// `LEY`: scale of the Fy curvature factor, –.
+            ley: "SCALING_COEFFICIENTS" "LEY" => Some(1.0),
+            /// `LKY`: scale of the cornering stiffness, –.
+            lky: "SCALING_COEFFICIENTS" "LKY" => Some(1.0),
+            /// `LHY`: scale of the Fy horizontal shift, –.
+            lhy: "SCALING_COEFFICIENTS" "LHY" => Some(1.0),
+            /// `LVY`: scale of the Fy vertical shift, –.
+            lvy: "SCALING_COEFFICIENTS" "LVY" => Some(1.0),
+            /// `KPUMIN` ([LONG_SLIP_RANGE]): smallest valid longitudinal slip, –.
+            kpumin: "LONG_SLIP_RANGE" "KPUMIN" => Some(0.0),
+            /// `KPUMAX`: largest valid longitudinal slip, –.
+            kpumax: "LONG_SLIP_RANGE" "KPUMAX" => Some(0.0),
+            /// `ALPMIN` ([SLIP_ANGLE_RANGE]): smallest valid slip angle, rad.
+            alpmin: "SLIP_ANGLE_RANGE" "ALPMIN" => Some(0.0),
+            /// `ALPMAX`: largest valid slip angle, rad.
+            alpmax: "SLIP_ANGLE_RANGE" "ALPMAX" => Some(0.0),
+            /// `CAMMIN` ([INCLINATION_ANGLE_RANGE]): smallest valid inclination (camber), rad.
+            cammin: "INCLINATION_ANGLE_RANGE" "CAMMIN" => Some(0.0),
+            /// `CAMMAX`: largest valid inclination (camber), rad.
+            cammax: "INCLINATION_ANGLE_RANGE" "CAMMAX" => Some(0.0),
+            /// `FZMIN` ([VERTICAL_FORCE_RANGE]): smallest allowed wheel load, N (read, not applied: see
+            /// [`limit_inputs`]).
+            fzmin: "VERTICAL_FORCE_RANGE" "FZMIN" => Some(0.0),
+            /// `FZMAX`: largest allowed wheel load, N.
+            fzmax: "VERTICAL_FORCE_RANGE" "FZMAX" => Some(0.0),
+        }
+    };
+}
+pub(crate) use pac2002_table;
 
-    // ---- [LATERAL_COEFFICIENTS], pure side slip ----
-    /// `PCY1`: shape factor Cy of the lateral force, –.
-    pub pcy1: R,
-    /// `PDY1`: lateral friction μy at the nominal load, –.
-    pub pdy1: R,
-    /// `PDY2`: variation of μy with load (per unit dfz), –.
-    pub pdy2: R,
-    /// `PDY3`: variation of μy with camber squared, 1/rad².
-    pub pdy3: R,
-    /// `PEY1`: lateral curvature Ey at the nominal load, –.
-    pub pey1: R,
-    /// `PEY2`: variation of Ey with load (per unit dfz), –.
-    pub pey2: R,
-    /// `PEY3`: zero-order camber dependency of Ey (asymmetry with the sign of αy), –.
-    pub pey3: R,
-    /// `PEY4`: variation of Ey with camber, 1/rad.
-    pub pey4: R,
-    /// `PKY1`: maximum of the cornering stiffness Ky/Fz0', 1/rad (negative in ISO/TYDEX sets).
-    pub pky1: R,
-    /// `PKY2`: load at which Ky reaches its maximum, in units of Fz0', –.
-    pub pky2: R,
-    /// `PKY3`: variation of Ky/Fz0' with |camber|, 1/rad.
-    pub pky3: R,
-    /// `PHY1`: horizontal shift SHy at the nominal load, rad.
-    pub phy1: R,
-    /// `PHY2`: variation of SHy with load (per unit dfz), rad.
-    pub phy2: R,
-    /// `PHY3`: variation of SHy with camber, rad/rad.
-    pub phy3: R,
-    /// `PVY1`: vertical shift SVy/Fz at the nominal load, –.
-    pub pvy1: R,
-    /// `PVY2`: variation of SVy/Fz with load (per unit dfz), –.
-    pub pvy2: R,
-    /// `PVY3`: variation of SVy/Fz with camber, 1/rad.
-    pub pvy3: R,
-    /// `PVY4`: variation of SVy/Fz with camber and load, 1/rad.
-    pub pvy4: R,
-
-    // ---- [LONGITUDINAL_COEFFICIENTS], pure longitudinal slip ----
-    /// `PCX1`: shape factor Cx of the longitudinal force, –.
-    pub pcx1: R,
-    /// `PDX1`: longitudinal friction μx at the nominal load, –.
-    pub pdx1: R,
-    /// `PDX2`: variation of μx with load (per unit dfz), –.
-    pub pdx2: R,
-    /// `PDX3`: variation of μx with camber squared, 1/rad².
-    pub pdx3: R,
-    /// `PEX1`: longitudinal curvature Ex at the nominal load, –.
-    pub pex1: R,
-    /// `PEX2`: variation of Ex with load (per unit dfz), –.
-    pub pex2: R,
-    /// `PEX3`: variation of Ex with load squared (per unit dfz²), –.
-    pub pex3: R,
-    /// `PEX4`: factor in Ex while driving (asymmetry with the sign of κx), –.
-    pub pex4: R,
-    /// `PKX1`: longitudinal slip stiffness Kx/Fz at the nominal load, –.
-    pub pkx1: R,
-    /// `PKX2`: variation of Kx/Fz with load (per unit dfz), –.
-    pub pkx2: R,
-    /// `PKX3`: exponent in Kx/Fz with load (per unit dfz), –.
-    pub pkx3: R,
-    /// `PHX1`: horizontal shift SHx at the nominal load, –.
-    pub phx1: R,
-    /// `PHX2`: variation of SHx with load (per unit dfz), –.
-    pub phx2: R,
-    /// `PVX1`: vertical shift SVx/Fz at the nominal load, –.
-    pub pvx1: R,
-    /// `PVX2`: variation of SVx/Fz with load (per unit dfz), –.
-    pub pvx2: R,
-
-    // ---- [SCALING_COEFFICIENTS] (1 = as fitted) ----
-    /// `LFZO`: scale of the nominal load Fz0, –.
-    pub lfzo: R,
-    /// `LCX`: scale of the Fx shape factor, –.
-    pub lcx: R,
-    /// `LMUX`: scale of the Fx peak friction μx, –.
-    pub lmux: R,
-    /// `LEX`: scale of the Fx curvature factor, –.
-    pub lex: R,
-    /// `LKX`: scale of the longitudinal slip stiffness, –.
-    pub lkx: R,
-    /// `LHX`: scale of the Fx horizontal shift, –.
-    pub lhx: R,
-    /// `LVX`: scale of the Fx vertical shift, –.
-    pub lvx: R,
-    /// `LCY`: scale of the Fy shape factor, –.
-    pub lcy: R,
-    /// `LMUY`: scale of the Fy peak friction μy, –.
-    pub lmuy: R,
-    /// `LEY`: scale of the Fy curvature factor, –.
-    pub ley: R,
-    /// `LKY`: scale of the cornering stiffness, –.
-    pub lky: R,
-    /// `LHY`: scale of the Fy horizontal shift, –.
-    pub lhy: R,
-    /// `LVY`: scale of the Fy vertical shift, –.
-    pub lvy: R,
-
-    // ---- [*_RANGE]: the valid input ranges of the fit (see [`limit_inputs`]) ----
-    /// `KPUMIN` ([LONG_SLIP_RANGE]): smallest valid longitudinal slip, –.
-    pub kpumin: R,
-    /// `KPUMAX`: largest valid longitudinal slip, –.
-    pub kpumax: R,
-    /// `ALPMIN` ([SLIP_ANGLE_RANGE]): smallest valid slip angle, rad.
-    pub alpmin: R,
-    /// `ALPMAX`: largest valid slip angle, rad.
-    pub alpmax: R,
-    /// `CAMMIN` ([INCLINATION_ANGLE_RANGE]): smallest valid inclination (camber), rad.
-    pub cammin: R,
-    /// `CAMMAX`: largest valid inclination (camber), rad.
-    pub cammax: R,
-    /// `FZMIN` ([VERTICAL_FORCE_RANGE]): smallest allowed wheel load, N (read, not applied: see
-    /// [`limit_inputs`]).
-    pub fzmin: R,
-    /// `FZMAX`: largest allowed wheel load, N.
-    pub fzmax: R,
+/// One line of the coefficient table ([`TIRE_COEFFS`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TireCoeff {
+    /// Field name: the `.tir` key in snake case.
+    pub name: &'static str,
+    /// The `.tir` section the key is read from (upper case, no brackets).
+    pub section: &'static str,
+    /// The `.tir` key (upper case).
+    pub key: &'static str,
+    /// Value when the key is absent; `None`: the key is required (without a file or preset in a
+    /// scenario's inline tire table too).
+    pub default: Option<f64>,
 }
 
-/// Number of `R` fields in [`TireCoeffs`] (the WGSL struct has the same count, all scalars).
-pub const TIRE_COEFFS_LEN: usize = 58;
+macro_rules! tire_coeffs {
+    ($( $(#[doc = $doc:literal])* $name:ident: $section:literal $key:literal => $default:expr, )*) => {
+        /// Magic Formula coefficients of one tire: the pure-slip part of a PAC2002 (MF 5.2) property
+        /// file, plus the vertical properties and dimensions the vehicle model needs.
+        ///
+        /// Every field is `R`, in declaration order, so the struct has no padding and one layout
+        /// serves f32 (mirrored in WGSL) and f64. Field names are the `.tir` keys in snake case; the
+        /// doc of each says what it is and its unit (`dfz = (Fz − Fz0')/Fz0'` is the normalized load
+        /// change, `Fz0' = FNOMIN·LFZO`). `Default` is all zeros, the GPU's zero-initialised value,
+        /// not a usable tire: take [`TireCoeffs::pac2002_example`] or parse a `.tir` file
+        /// (`scenario::tir`). The camber scaling factors `LGAX`/`LGAY` are not fields: they are 1.
+        /// The fields are declared once, in `pac2002_table!`.
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, Default)]
+        pub struct TireCoeffs<R> {
+            $( $(#[doc = $doc])* pub $name: R, )*
+        }
+
+        /// Number of `R` fields in [`TireCoeffs`] (the WGSL struct has the same count, all scalars).
+        pub const TIRE_COEFFS_LEN: usize = [$(stringify!($name)),*].len();
+
+        /// The coefficient table, in field order.
+        pub const TIRE_COEFFS: [TireCoeff; TIRE_COEFFS_LEN] = [
+            $( TireCoeff { name: stringify!($name), section: $section, key: $key, default: $default }, )*
+        ];
+
+        impl<R: Copy> TireCoeffs<R> {
+            /// The coefficients with `f` of each table line, called in field order.
+            pub fn from_fn(mut f: impl FnMut(&TireCoeff) -> R) -> Self {
+                let mut lines = TIRE_COEFFS.iter();
+                TireCoeffs { $( $name: f(lines.next().expect("one table line per field")), )* }
+            }
+
+            /// The coefficients in field order (the order of [`TIRE_COEFFS`]).
+            pub fn values(&self) -> [R; TIRE_COEFFS_LEN] {
+                [$(self.$name),*]
+            }
+        }
+
+        impl TireCoeffs<f64> {
+            /// The same coefficients in another real type (f32 for the GPU twin).
+            pub fn cast<R: Real>(&self) -> TireCoeffs<R> {
+                TireCoeffs { $( $name: R::c(self.$name), )* }
+            }
+        }
+    };
+}
+
+pac2002_table!(tire_coeffs);
 
 const _: () = assert!(std::mem::size_of::<TireCoeffs<f32>>() == TIRE_COEFFS_LEN * 4);
 const _: () = assert!(std::mem::size_of::<TireCoeffs<f64>>() == TIRE_COEFFS_LEN * 8);
@@ -184,71 +239,6 @@ unsafe impl bytemuck::Zeroable for TireCoeffs<f64> {}
 unsafe impl bytemuck::Pod for TireCoeffs<f64> {}
 
 impl TireCoeffs<f64> {
-    /// The same coefficients in another real type (f32 for the GPU twin).
-    pub fn cast<R: Real>(&self) -> TireCoeffs<R> {
-        let c = |x: f64| R::c(x);
-        TireCoeffs {
-            fnomin: c(self.fnomin),
-            unloaded_radius: c(self.unloaded_radius),
-            vertical_stiffness: c(self.vertical_stiffness),
-            vertical_damping: c(self.vertical_damping),
-            pcy1: c(self.pcy1),
-            pdy1: c(self.pdy1),
-            pdy2: c(self.pdy2),
-            pdy3: c(self.pdy3),
-            pey1: c(self.pey1),
-            pey2: c(self.pey2),
-            pey3: c(self.pey3),
-            pey4: c(self.pey4),
-            pky1: c(self.pky1),
-            pky2: c(self.pky2),
-            pky3: c(self.pky3),
-            phy1: c(self.phy1),
-            phy2: c(self.phy2),
-            phy3: c(self.phy3),
-            pvy1: c(self.pvy1),
-            pvy2: c(self.pvy2),
-            pvy3: c(self.pvy3),
-            pvy4: c(self.pvy4),
-            pcx1: c(self.pcx1),
-            pdx1: c(self.pdx1),
-            pdx2: c(self.pdx2),
-            pdx3: c(self.pdx3),
-            pex1: c(self.pex1),
-            pex2: c(self.pex2),
-            pex3: c(self.pex3),
-            pex4: c(self.pex4),
-            pkx1: c(self.pkx1),
-            pkx2: c(self.pkx2),
-            pkx3: c(self.pkx3),
-            phx1: c(self.phx1),
-            phx2: c(self.phx2),
-            pvx1: c(self.pvx1),
-            pvx2: c(self.pvx2),
-            lfzo: c(self.lfzo),
-            lcx: c(self.lcx),
-            lmux: c(self.lmux),
-            lex: c(self.lex),
-            lkx: c(self.lkx),
-            lhx: c(self.lhx),
-            lvx: c(self.lvx),
-            lcy: c(self.lcy),
-            lmuy: c(self.lmuy),
-            ley: c(self.ley),
-            lky: c(self.lky),
-            lhy: c(self.lhy),
-            lvy: c(self.lvy),
-            kpumin: c(self.kpumin),
-            kpumax: c(self.kpumax),
-            alpmin: c(self.alpmin),
-            alpmax: c(self.alpmax),
-            cammin: c(self.cammin),
-            cammax: c(self.cammax),
-            fzmin: c(self.fzmin),
-            fzmax: c(self.fzmax),
-        }
-    }
-
     /// A published passenger-car set: the 205/60R15 91V tire (2.2 bar) of Pacejka, *Tyre and Vehicle
     /// Dynamics*, 2nd ed. (Butterworth-Heinemann, 2006), Appendix 3, Table A3.1 (ISO signs), taken
     /// into PAC2002 form. The same numbers, with their provenance, are in

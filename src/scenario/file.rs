@@ -20,7 +20,7 @@ use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 
 use crate::model::road::RoadClass;
-use crate::model::tire::TireCoeffs;
+use crate::model::tire::{pac2002_table, TireCoeffs};
 
 /// Default values of optional fields (documented on each field and in `docs/scenario.md`).
 pub mod defaults {
@@ -702,7 +702,7 @@ pub struct SuspensionFile {
 }
 
 macro_rules! tire_file {
-    ($( $(#[doc = $doc:literal])* $name:ident => $default:expr, )*) => {
+    ($( $(#[doc = $doc:literal])* $name:ident: $section:literal $key:literal => $default:expr, )*) => {
         /// The tire: a `.tir` property `file`, a built-in `preset`, or inline coefficients; inline
         /// coefficients also override those of a file or preset. Names are the `.tir` keys in
         /// snake case (see [`TireCoeffs`]). Without a file or preset, `fnomin`, `unloaded_radius`,
@@ -746,123 +746,5 @@ macro_rules! tire_file {
     };
 }
 
-tire_file! {
-        /// `FNOMIN`: nominal (rated) wheel load Fz0, N.
-        fnomin => None,
-        /// `UNLOADED_RADIUS`: free tire radius R0, m.
-        unloaded_radius => None,
-        /// `VERTICAL_STIFFNESS`: radial stiffness of the tire, N/m.
-        vertical_stiffness => Some(0.0),
-        /// `VERTICAL_DAMPING`: radial damping of the tire, N·s/m.
-        vertical_damping => Some(0.0),
-        /// `PCY1`: shape factor Cy of the lateral force, –.
-        pcy1 => None,
-        /// `PDY1`: lateral friction μy at the nominal load, –.
-        pdy1 => None,
-        /// `PDY2`: variation of μy with load (per unit dfz), –.
-        pdy2 => Some(0.0),
-        /// `PDY3`: variation of μy with camber squared, 1/rad².
-        pdy3 => Some(0.0),
-        /// `PEY1`: lateral curvature Ey at the nominal load, –.
-        pey1 => Some(0.0),
-        /// `PEY2`: variation of Ey with load (per unit dfz), –.
-        pey2 => Some(0.0),
-        /// `PEY3`: zero-order camber dependency of Ey (asymmetry with the sign of αy), –.
-        pey3 => Some(0.0),
-        /// `PEY4`: variation of Ey with camber, 1/rad.
-        pey4 => Some(0.0),
-        /// `PKY1`: maximum of the cornering stiffness Ky/Fz0', 1/rad (negative in ISO/TYDEX sets).
-        pky1 => None,
-        /// `PKY2`: load at which Ky reaches its maximum, in units of Fz0', –.
-        pky2 => None,
-        /// `PKY3`: variation of Ky/Fz0' with |camber|, 1/rad.
-        pky3 => Some(0.0),
-        /// `PHY1`: horizontal shift SHy at the nominal load, rad.
-        phy1 => Some(0.0),
-        /// `PHY2`: variation of SHy with load (per unit dfz), rad.
-        phy2 => Some(0.0),
-        /// `PHY3`: variation of SHy with camber, rad/rad.
-        phy3 => Some(0.0),
-        /// `PVY1`: vertical shift SVy/Fz at the nominal load, –.
-        pvy1 => Some(0.0),
-        /// `PVY2`: variation of SVy/Fz with load (per unit dfz), –.
-        pvy2 => Some(0.0),
-        /// `PVY3`: variation of SVy/Fz with camber, 1/rad.
-        pvy3 => Some(0.0),
-        /// `PVY4`: variation of SVy/Fz with camber and load, 1/rad.
-        pvy4 => Some(0.0),
-        /// `PCX1`: shape factor Cx of the longitudinal force, –.
-        pcx1 => Some(0.0),
-        /// `PDX1`: longitudinal friction μx at the nominal load, –.
-        pdx1 => Some(0.0),
-        /// `PDX2`: variation of μx with load (per unit dfz), –.
-        pdx2 => Some(0.0),
-        /// `PDX3`: variation of μx with camber squared, 1/rad².
-        pdx3 => Some(0.0),
-        /// `PEX1`: longitudinal curvature Ex at the nominal load, –.
-        pex1 => Some(0.0),
-        /// `PEX2`: variation of Ex with load (per unit dfz), –.
-        pex2 => Some(0.0),
-        /// `PEX3`: variation of Ex with load squared (per unit dfz²), –.
-        pex3 => Some(0.0),
-        /// `PEX4`: factor in Ex while driving (asymmetry with the sign of κx), –.
-        pex4 => Some(0.0),
-        /// `PKX1`: longitudinal slip stiffness Kx/Fz at the nominal load, –.
-        pkx1 => Some(0.0),
-        /// `PKX2`: variation of Kx/Fz with load (per unit dfz), –.
-        pkx2 => Some(0.0),
-        /// `PKX3`: exponent in Kx/Fz with load (per unit dfz), –.
-        pkx3 => Some(0.0),
-        /// `PHX1`: horizontal shift SHx at the nominal load, –.
-        phx1 => Some(0.0),
-        /// `PHX2`: variation of SHx with load (per unit dfz), –.
-        phx2 => Some(0.0),
-        /// `PVX1`: vertical shift SVx/Fz at the nominal load, –.
-        pvx1 => Some(0.0),
-        /// `PVX2`: variation of SVx/Fz with load (per unit dfz), –.
-        pvx2 => Some(0.0),
-        /// `LFZO`: scale of the nominal load Fz0, –.
-        lfzo => Some(1.0),
-        /// `LCX`: scale of the Fx shape factor, –.
-        lcx => Some(1.0),
-        /// `LMUX`: scale of the Fx peak friction μx, –.
-        lmux => Some(1.0),
-        /// `LEX`: scale of the Fx curvature factor, –.
-        lex => Some(1.0),
-        /// `LKX`: scale of the longitudinal slip stiffness, –.
-        lkx => Some(1.0),
-        /// `LHX`: scale of the Fx horizontal shift, –.
-        lhx => Some(1.0),
-        /// `LVX`: scale of the Fx vertical shift, –.
-        lvx => Some(1.0),
-        /// `LCY`: scale of the Fy shape factor, –.
-        lcy => Some(1.0),
-        /// `LMUY`: scale of the Fy peak friction μy, –.
-        lmuy => Some(1.0),
-        /// `LEY`: scale of the Fy curvature factor, –.
-        ley => Some(1.0),
-        /// `LKY`: scale of the cornering stiffness, –.
-        lky => Some(1.0),
-        /// `LHY`: scale of the Fy horizontal shift, –.
-        lhy => Some(1.0),
-        /// `LVY`: scale of the Fy vertical shift, –.
-        lvy => Some(1.0),
-        /// `KPUMIN` ([LONG_SLIP_RANGE]): smallest valid longitudinal slip, – (a range with its
-        /// maximum not above its minimum, as the default 0, 0, limits nothing).
-        kpumin => Some(0.0),
-        /// `KPUMAX`: largest valid longitudinal slip, –.
-        kpumax => Some(0.0),
-        /// `ALPMIN` ([SLIP_ANGLE_RANGE]): smallest valid slip angle, rad.
-        alpmin => Some(0.0),
-        /// `ALPMAX`: largest valid slip angle, rad.
-        alpmax => Some(0.0),
-        /// `CAMMIN` ([INCLINATION_ANGLE_RANGE]): smallest valid camber, rad; the camber of every
-        /// tire (a lifted vehicle's tilt included) is limited to [CAMMIN, CAMMAX].
-        cammin => Some(0.0),
-        /// `CAMMAX`: largest valid camber, rad.
-        cammax => Some(0.0),
-        /// `FZMIN` ([VERTICAL_FORCE_RANGE]): smallest allowed wheel load, N (not applied).
-        fzmin => Some(0.0),
-        /// `FZMAX`: largest wheel load the Magic Formula is evaluated at, N.
-        fzmax => Some(0.0),
-}
+// The fields and their defaults: the PAC2002 table of `model::tire`.
+pac2002_table!(tire_file);

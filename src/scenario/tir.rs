@@ -22,7 +22,7 @@
 //! meter/newton/radian/second, and MF 6.1/6.2 files (`FITTYP` 61/62: different equations). All
 //! problems of a file are reported, not only the first.
 
-use crate::model::tire::TireCoeffs;
+use crate::model::tire::{TireCoeffs, TIRE_COEFFS};
 use std::collections::HashMap;
 use thiserror::Error;
 
@@ -161,70 +161,12 @@ pub fn parse_tir(text: &str, path: &str) -> Result<TireCoeffs<f64>, TirError> {
             }
         }
     };
-    use Absent::{Or, Required};
-    let zero = Or(0.0);
-    let one = Or(1.0);
-    let c = TireCoeffs {
-        fnomin: get(VERTICAL, "FNOMIN", Required),
-        unloaded_radius: get(DIMENSION, "UNLOADED_RADIUS", Required),
-        vertical_stiffness: get(VERTICAL, "VERTICAL_STIFFNESS", zero),
-        vertical_damping: get(VERTICAL, "VERTICAL_DAMPING", zero),
-        pcy1: get(LATERAL, "PCY1", Required),
-        pdy1: get(LATERAL, "PDY1", Required),
-        pdy2: get(LATERAL, "PDY2", zero),
-        pdy3: get(LATERAL, "PDY3", zero),
-        pey1: get(LATERAL, "PEY1", zero),
-        pey2: get(LATERAL, "PEY2", zero),
-        pey3: get(LATERAL, "PEY3", zero),
-        pey4: get(LATERAL, "PEY4", zero),
-        pky1: get(LATERAL, "PKY1", Required),
-        pky2: get(LATERAL, "PKY2", Required),
-        pky3: get(LATERAL, "PKY3", zero),
-        phy1: get(LATERAL, "PHY1", zero),
-        phy2: get(LATERAL, "PHY2", zero),
-        phy3: get(LATERAL, "PHY3", zero),
-        pvy1: get(LATERAL, "PVY1", zero),
-        pvy2: get(LATERAL, "PVY2", zero),
-        pvy3: get(LATERAL, "PVY3", zero),
-        pvy4: get(LATERAL, "PVY4", zero),
-        pcx1: get(LONGITUDINAL, "PCX1", zero),
-        pdx1: get(LONGITUDINAL, "PDX1", zero),
-        pdx2: get(LONGITUDINAL, "PDX2", zero),
-        pdx3: get(LONGITUDINAL, "PDX3", zero),
-        pex1: get(LONGITUDINAL, "PEX1", zero),
-        pex2: get(LONGITUDINAL, "PEX2", zero),
-        pex3: get(LONGITUDINAL, "PEX3", zero),
-        pex4: get(LONGITUDINAL, "PEX4", zero),
-        pkx1: get(LONGITUDINAL, "PKX1", zero),
-        pkx2: get(LONGITUDINAL, "PKX2", zero),
-        pkx3: get(LONGITUDINAL, "PKX3", zero),
-        phx1: get(LONGITUDINAL, "PHX1", zero),
-        phx2: get(LONGITUDINAL, "PHX2", zero),
-        pvx1: get(LONGITUDINAL, "PVX1", zero),
-        pvx2: get(LONGITUDINAL, "PVX2", zero),
-        lfzo: get(SCALING, "LFZO", one),
-        lcx: get(SCALING, "LCX", one),
-        lmux: get(SCALING, "LMUX", one),
-        lex: get(SCALING, "LEX", one),
-        lkx: get(SCALING, "LKX", one),
-        lhx: get(SCALING, "LHX", one),
-        lvx: get(SCALING, "LVX", one),
-        lcy: get(SCALING, "LCY", one),
-        lmuy: get(SCALING, "LMUY", one),
-        ley: get(SCALING, "LEY", one),
-        lky: get(SCALING, "LKY", one),
-        lhy: get(SCALING, "LHY", one),
-        lvy: get(SCALING, "LVY", one),
-        // An absent range is (0, 0): no limit (`tire::limit_inputs`).
-        kpumin: get(LONG_SLIP_RANGE, "KPUMIN", zero),
-        kpumax: get(LONG_SLIP_RANGE, "KPUMAX", zero),
-        alpmin: get(SLIP_ANGLE_RANGE, "ALPMIN", zero),
-        alpmax: get(SLIP_ANGLE_RANGE, "ALPMAX", zero),
-        cammin: get(INCLINATION_RANGE, "CAMMIN", zero),
-        cammax: get(INCLINATION_RANGE, "CAMMAX", zero),
-        fzmin: get(VERTICAL_FORCE_RANGE, "FZMIN", zero),
-        fzmax: get(VERTICAL_FORCE_RANGE, "FZMAX", zero),
-    };
+    // Every coefficient from its (section, key) of the table, in field order (so missing keys are
+    // reported in that order).
+    let c = TireCoeffs::from_fn(|line| {
+        let absent = line.default.map_or(Absent::Required, Absent::Or);
+        get(line.section, line.key, absent)
+    });
     // A range is given whole (both keys) and not empty; a wheel load range is not negative.
     let range_values = [
         (c.kpumin, c.kpumax),
@@ -388,7 +330,7 @@ fn scan(
             continue;
         }
         // Only keys this reader looks at are kept (as static names, so lookups need no allocation).
-        let Some(&(sec, k)) = KNOWN_KEYS.iter().find(|(s, k)| *s == section && *k == key) else {
+        let Some((sec, k)) = known_key(&section, &key) else {
             continue;
         };
         let entry = Entry {
@@ -410,74 +352,26 @@ fn scan(
     entries
 }
 
-/// Every (section, key) the reader looks at.
-const KNOWN_KEYS: &[(&str, &str)] = &[
+/// The (section, key) pairs the reader looks at besides the coefficients of [`TIRE_COEFFS`]:
+/// the model and units it checks and the camber scaling it accepts only as 1.
+const OTHER_KEYS: [(&str, &str); 7] = [
     ("MODEL", "FITTYP"),
     ("UNITS", "LENGTH"),
     ("UNITS", "FORCE"),
     ("UNITS", "ANGLE"),
     ("UNITS", "TIME"),
-    (DIMENSION, "UNLOADED_RADIUS"),
-    (VERTICAL, "FNOMIN"),
-    (VERTICAL, "VERTICAL_STIFFNESS"),
-    (VERTICAL, "VERTICAL_DAMPING"),
-    (LATERAL, "PCY1"),
-    (LATERAL, "PDY1"),
-    (LATERAL, "PDY2"),
-    (LATERAL, "PDY3"),
-    (LATERAL, "PEY1"),
-    (LATERAL, "PEY2"),
-    (LATERAL, "PEY3"),
-    (LATERAL, "PEY4"),
-    (LATERAL, "PKY1"),
-    (LATERAL, "PKY2"),
-    (LATERAL, "PKY3"),
-    (LATERAL, "PHY1"),
-    (LATERAL, "PHY2"),
-    (LATERAL, "PHY3"),
-    (LATERAL, "PVY1"),
-    (LATERAL, "PVY2"),
-    (LATERAL, "PVY3"),
-    (LATERAL, "PVY4"),
-    (LONGITUDINAL, "PCX1"),
-    (LONGITUDINAL, "PDX1"),
-    (LONGITUDINAL, "PDX2"),
-    (LONGITUDINAL, "PDX3"),
-    (LONGITUDINAL, "PEX1"),
-    (LONGITUDINAL, "PEX2"),
-    (LONGITUDINAL, "PEX3"),
-    (LONGITUDINAL, "PEX4"),
-    (LONGITUDINAL, "PKX1"),
-    (LONGITUDINAL, "PKX2"),
-    (LONGITUDINAL, "PKX3"),
-    (LONGITUDINAL, "PHX1"),
-    (LONGITUDINAL, "PHX2"),
-    (LONGITUDINAL, "PVX1"),
-    (LONGITUDINAL, "PVX2"),
-    (SCALING, "LFZO"),
-    (SCALING, "LCX"),
-    (SCALING, "LMUX"),
-    (SCALING, "LEX"),
-    (SCALING, "LKX"),
-    (SCALING, "LHX"),
-    (SCALING, "LVX"),
     (SCALING, "LGAX"),
-    (SCALING, "LCY"),
-    (SCALING, "LMUY"),
-    (SCALING, "LEY"),
-    (SCALING, "LKY"),
-    (SCALING, "LHY"),
-    (SCALING, "LVY"),
     (SCALING, "LGAY"),
-    (LONG_SLIP_RANGE, "KPUMIN"),
-    (LONG_SLIP_RANGE, "KPUMAX"),
-    (SLIP_ANGLE_RANGE, "ALPMIN"),
-    (SLIP_ANGLE_RANGE, "ALPMAX"),
-    (INCLINATION_RANGE, "CAMMIN"),
-    (INCLINATION_RANGE, "CAMMAX"),
-    (VERTICAL_FORCE_RANGE, "FZMIN"),
-    (VERTICAL_FORCE_RANGE, "FZMAX"),
 ];
+
+/// The static (section, key) of a key this reader looks at.
+fn known_key(section: &str, key: &str) -> Option<(&'static str, &'static str)> {
+    let coeffs = TIRE_COEFFS.iter().map(|c| (c.section, c.key));
+    OTHER_KEYS
+        .into_iter()
+        .chain(coeffs)
+        .find(|(s, k)| *s == section && *k == key)
+}
 
 /// The line without its `$` / `!` comment; quotes (`'…'`, `"…"`) protect those characters.
 fn strip_comment(line: &str) -> Result<&str, &'static str> {
@@ -706,66 +600,7 @@ LGAY = 1
     /// field of the same position.
     #[test]
     fn every_field_comes_from_its_key() {
-        let keys: [(&str, &str); 58] = [
-            (VERTICAL, "FNOMIN"),
-            (DIMENSION, "UNLOADED_RADIUS"),
-            (VERTICAL, "VERTICAL_STIFFNESS"),
-            (VERTICAL, "VERTICAL_DAMPING"),
-            (LATERAL, "PCY1"),
-            (LATERAL, "PDY1"),
-            (LATERAL, "PDY2"),
-            (LATERAL, "PDY3"),
-            (LATERAL, "PEY1"),
-            (LATERAL, "PEY2"),
-            (LATERAL, "PEY3"),
-            (LATERAL, "PEY4"),
-            (LATERAL, "PKY1"),
-            (LATERAL, "PKY2"),
-            (LATERAL, "PKY3"),
-            (LATERAL, "PHY1"),
-            (LATERAL, "PHY2"),
-            (LATERAL, "PHY3"),
-            (LATERAL, "PVY1"),
-            (LATERAL, "PVY2"),
-            (LATERAL, "PVY3"),
-            (LATERAL, "PVY4"),
-            (LONGITUDINAL, "PCX1"),
-            (LONGITUDINAL, "PDX1"),
-            (LONGITUDINAL, "PDX2"),
-            (LONGITUDINAL, "PDX3"),
-            (LONGITUDINAL, "PEX1"),
-            (LONGITUDINAL, "PEX2"),
-            (LONGITUDINAL, "PEX3"),
-            (LONGITUDINAL, "PEX4"),
-            (LONGITUDINAL, "PKX1"),
-            (LONGITUDINAL, "PKX2"),
-            (LONGITUDINAL, "PKX3"),
-            (LONGITUDINAL, "PHX1"),
-            (LONGITUDINAL, "PHX2"),
-            (LONGITUDINAL, "PVX1"),
-            (LONGITUDINAL, "PVX2"),
-            (SCALING, "LFZO"),
-            (SCALING, "LCX"),
-            (SCALING, "LMUX"),
-            (SCALING, "LEX"),
-            (SCALING, "LKX"),
-            (SCALING, "LHX"),
-            (SCALING, "LVX"),
-            (SCALING, "LCY"),
-            (SCALING, "LMUY"),
-            (SCALING, "LEY"),
-            (SCALING, "LKY"),
-            (SCALING, "LHY"),
-            (SCALING, "LVY"),
-            (LONG_SLIP_RANGE, "KPUMIN"),
-            (LONG_SLIP_RANGE, "KPUMAX"),
-            (SLIP_ANGLE_RANGE, "ALPMIN"),
-            (SLIP_ANGLE_RANGE, "ALPMAX"),
-            (INCLINATION_RANGE, "CAMMIN"),
-            (INCLINATION_RANGE, "CAMMAX"),
-            (VERTICAL_FORCE_RANGE, "FZMIN"),
-            (VERTICAL_FORCE_RANGE, "FZMAX"),
-        ];
+        let keys: Vec<(&str, &str)> = TIRE_COEFFS.iter().map(|c| (c.section, c.key)).collect();
         let mut text = String::new();
         for (i, (section, key)) in keys.iter().enumerate() {
             text.push_str(&format!("[{section}]\n{key} = {}\n", i + 1));
@@ -780,6 +615,28 @@ LGAY = 1
                 keys[i]
             );
         }
+    }
+
+    /// The table's keys are the field names in upper case, each (section, key) once, each in a
+    /// section this reader reads; the required ones are the six the module docs name.
+    #[test]
+    fn the_coefficient_table_is_consistent() {
+        let mut seen = std::collections::HashSet::new();
+        for c in &TIRE_COEFFS {
+            assert_eq!(c.key.to_ascii_lowercase(), c.name, "{c:?}");
+            assert!(READ_SECTIONS.contains(&c.section), "{c:?}");
+            assert!(seen.insert((c.section, c.key)), "{c:?} twice");
+            assert!(!OTHER_KEYS.contains(&(c.section, c.key)), "{c:?}");
+        }
+        let required: Vec<&str> = TIRE_COEFFS
+            .iter()
+            .filter(|c| c.default.is_none())
+            .map(|c| c.key)
+            .collect();
+        assert_eq!(
+            required,
+            ["FNOMIN", "UNLOADED_RADIUS", "PCY1", "PDY1", "PKY1", "PKY2"]
+        );
     }
 
     #[test]

@@ -8,6 +8,7 @@
 use crate::model::contact::SLIP_SPEED_MIN;
 use crate::model::params::{maneuver_kind, spring_kind, MAX_AXLES, MAX_TABLE, N_BODY_POINTS};
 use crate::model::state::{phase, slot, status, N_DYN};
+use crate::model::tire::TIRE_COEFFS;
 
 /// Default invocations per workgroup of the `integrate` kernel (chosen by measurement on lavapipe,
 /// see the module docs of `backend::gpu`): the default of the WGSL `override WORKGROUP_SIZE` in
@@ -60,8 +61,8 @@ pub const SHADER_FILES: &[(&str, &str)] = &[
     ),
 ];
 
-/// The generated header: array sizes, state slots, phase/status/maneuver/spring codes and the
-/// model constants the WGSL shares with Rust, written from the Rust constants so they cannot
+/// The generated header: array sizes, state slots, phase/status/maneuver/spring codes, the
+/// model constants the WGSL shares with Rust and the `TireCoeffs` struct, written from the Rust constants so they cannot
 /// drift.
 pub fn constants_header() -> String {
     let mut s = String::from(
@@ -130,6 +131,12 @@ pub fn constants_header() -> String {
         "const SLIP_SPEED_MIN: f32 = {:?};\n",
         SLIP_SPEED_MIN as f32
     ));
+    // The tire coefficients, one f32 per line of the Rust table, in its order.
+    s.push_str("struct TireCoeffs {\n");
+    for c in &TIRE_COEFFS {
+        s.push_str(&format!("    {}: f32,\n", c.name));
+    }
+    s.push_str("}\n");
     s.push_str("// ---- end of generated header ----\n");
     s
 }
