@@ -9,10 +9,13 @@
 //! parameters of a Monte Carlo sweep ([`sweep_spec`], resolved by path in [`param_path`]).
 
 mod check;
+mod common;
 pub mod error;
+mod fields;
 pub mod file;
 mod overflow;
 pub mod param_path;
+mod run_rules;
 pub mod stiffness;
 pub mod sweep_spec;
 pub mod tir;

@@ -8,7 +8,7 @@
 //! absurd values at once), the field whose value is farthest from 1 in orders of magnitude is.
 
 use crate::model::params::Params;
-use crate::scenario::param_path::input_words;
+use crate::scenario::fields::input_words;
 
 fn words(p: &Params<f64>) -> &[f64] {
     bytemuck::cast_slice(std::slice::from_ref(p))

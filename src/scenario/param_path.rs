@@ -15,17 +15,18 @@
 //! ratios from the axle positions, the gas springs' travel-limit base rate) stay as resolved: a
 //! sampled vehicle keeps them unless they are themselves varied.
 
-use std::f64::consts::PI;
-use std::mem::{offset_of, size_of};
+use std::mem::offset_of;
 
 use serde_json::Value;
 
 use crate::model::params::{spring_kind, AxleParams, Params};
+use crate::model::tire::TIRE_COEFFS;
 use crate::scenario::check::Rule;
-use crate::scenario::file::{TireFile, ValueMode};
-use crate::scenario::validate::DT_OMEGA_LIMIT;
-
-const WORD: usize = size_of::<f64>();
+use crate::scenario::fields::{
+    axle_fields, axle_word, body_fields, scenario_fields, suspension_fields, Field, WORD,
+};
+use crate::scenario::file::ValueMode;
+pub use crate::scenario::run_rules::{check_run_params, RunExtras};
 
 /// Where a target word lives.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -56,13 +57,6 @@ pub struct ParamTarget {
     pub unit: &'static str,
     pub(crate) rule: Rule,
     pub(crate) words: Vec<Word>,
-}
-
-/// Per-run values that do not live in `Params`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RunExtras {
-    /// The road's `Gd(n0)`, m³ (`None` for a flat road).
-    pub road_gd_n0_m3: Option<f64>,
 }
 
 impl ParamTarget {
@@ -120,131 +114,6 @@ fn file_value(w: &Word, v: f64, mode: ValueMode) -> f64 {
         ValueMode::Absolute => v,
         ValueMode::Scale => v * w.nominal,
     }
-}
-
-/// A field of a table: name, unit, rule, the Params word (offset in bytes within the table's
-/// struct) and the factor `a` from file units.
-struct Field {
-    name: &'static str,
-    unit: &'static str,
-    rule: Rule,
-    offset: usize,
-    a: f64,
-}
-
-const DEG: f64 = PI / 180.0;
-
-macro_rules! fields {
-    ($ty:ty; $( $name:literal => $field:ident, $unit:literal, $rule:expr, $a:expr; )*) => {
-        vec![ $( Field { name: $name, unit: $unit, rule: $rule, offset: offset_of!($ty, $field), a: $a }, )* ]
-    };
-}
-
-fn body_fields() -> Vec<Field> {
-    fields! { Params<f64>;
-        "sprung_mass_kg" => sprung_mass_kg, "kg", Rule::Positive, 1.0;
-        "cg_height_m" => sprung_cg_height_m, "m", Rule::Positive, 1.0;
-        "cg_lateral_m" => sprung_cg_lateral_m, "m", Rule::Any, 1.0;
-        "roll_inertia_kgm2" => sprung_roll_inertia_kgm2, "kg·m²", Rule::Positive, 1.0;
-        "pitch_inertia_kgm2" => sprung_pitch_inertia_kgm2, "kg·m²", Rule::Positive, 1.0;
-        "yaw_inertia_kgm2" => yaw_inertia_kgm2, "kg·m²", Rule::Positive, 1.0;
-        "steering_ratio" => steering_ratio, "-", Rule::Positive, 1.0;
-        "rolling_resistance" => rolling_resistance, "-", Rule::ClosedOpen(0.0, 1.0), 1.0;
-        "half_width_m" => body_half_width_m, "m", Rule::Positive, 1.0;
-        "sill_height_m" => body_bottom_height_m, "m", Rule::NonNegative, 1.0;
-        "roof_height_m" => body_roof_height_m, "m", Rule::Positive, 1.0;
-        "roof_half_width_m" => roof_half_width_m, "m", Rule::Positive, 1.0;
-        "contact_stiffness" => body_contact_stiffness, "N/m^n", Rule::Positive, 1.0;
-        "contact_exponent" => body_contact_exponent, "-", Rule::Positive, 1.0;
-        "contact_restitution" => body_contact_restitution, "-", Rule::OpenClosed(0.0, 1.0), 1.0;
-        "contact_friction" => body_contact_friction, "-", Rule::NonNegative, 1.0;
-    }
-}
-
-fn axle_fields() -> Vec<Field> {
-    fields! { AxleParams<f64>;
-        "track_m" => half_track_m, "m", Rule::Positive, 0.5;
-        "spring_half_spacing_m" => spring_half_spacing_m, "m", Rule::Positive, 1.0;
-        "wheel_radius_m" => wheel_radius_m, "m", Rule::Positive, 1.0;
-        "unsprung_mass_kg" => unsprung_mass_kg, "kg", Rule::Positive, 1.0;
-        "unsprung_roll_inertia_kgm2" => unsprung_roll_inertia_kgm2, "kg·m²", Rule::Positive, 1.0;
-        "roll_centre_height_m" => roll_centre_height_m, "m", Rule::NonNegative, 1.0;
-        "tire_vertical_stiffness_npm" => tire_vertical_stiffness_npm, "N/m", Rule::Positive, 1.0;
-        "tire_vertical_damping_nspm" => tire_vertical_damping_nspm, "N·s/m", Rule::NonNegative, 1.0;
-        "arb_nmprad" => arb_nmprad, "N·m/rad", Rule::NonNegative, 1.0;
-    }
-}
-
-fn suspension_fields() -> Vec<Field> {
-    fields! { AxleParams<f64>;
-        "spring_rate_npm" => spring_rate_npm, "N/m", Rule::Positive, 1.0;
-        "gas_p0_pa" => gas_p0_pa, "Pa", Rule::Positive, 1.0;
-        "gas_area_m2" => gas_area_m2, "m²", Rule::Positive, 1.0;
-        "gas_volume_m3" => gas_volume_m3, "m³", Rule::Positive, 1.0;
-        "gas_exponent" => gas_exponent, "-", Rule::Closed(1.0, 2.0), 1.0;
-        "damper_bump_nspm" => damper_bump_nspm, "N·s/m", Rule::NonNegative, 1.0;
-        "damper_rebound_nspm" => damper_rebound_nspm, "N·s/m", Rule::NonNegative, 1.0;
-        "travel_limit_m" => travel_limit_m, "m", Rule::Positive, 1.0;
-        "limit_stiffness_length_m" => limit_stiffness_length_m, "m", Rule::Positive, 1.0;
-        "limit_damping_length_m" => limit_damping_length_m, "m", Rule::Positive, 1.0;
-    }
-}
-
-/// Scenario-level tables (not the vehicle): `(table, fields)`.
-fn scenario_fields() -> Vec<(&'static str, Vec<Field>)> {
-    vec![
-        (
-            "road",
-            fields! { Params<f64>;
-                "friction_scale" => road_friction_scale, "-", Rule::Positive, 1.0;
-            },
-        ),
-        (
-            "initial",
-            fields! { Params<f64>;
-                "lateral_speed_mps" => init_lateral_speed_mps, "m/s", crate::scenario::validate::INITIAL_LATERAL_SPEED_RULE, 1.0;
-                "roll_deg" => init_roll_rad, "deg", Rule::Open(-90.0, 90.0), DEG;
-                "roll_rate_dps" => init_roll_rate_rps, "deg/s", crate::scenario::validate::INITIAL_ROLL_RATE_RULE, DEG;
-                "height_m" => init_height_m, "m", Rule::NonNegative, 1.0;
-            },
-        ),
-        (
-            "speed",
-            fields! { Params<f64>;
-                "kp_nspm" => pid_kp, "N/(m/s)", Rule::NonNegative, 1.0;
-                "ki_npm" => pid_ki, "N/m", Rule::NonNegative, 1.0;
-                "kd_ns2pm" => pid_kd, "N·s²/m", Rule::NonNegative, 1.0;
-                "filter_s" => pid_filter_s, "s", Rule::Positive, 1.0;
-                "force_max_n" => drive_force_max_n, "N", Rule::Positive, 1.0;
-            },
-        ),
-        (
-            "maneuver",
-            fields! { Params<f64>;
-                "start_s" => steer_start_s, "s", Rule::NonNegative, 1.0;
-                "rate_dps" => steer_rate_rps, "deg/s", Rule::Positive, DEG;
-                "frequency_hz" => sine_frequency_hz, "Hz", Rule::Positive, 1.0;
-                "dwell_s" => dwell_s, "s", Rule::NonNegative, 1.0;
-                "reversal_roll_rate_dps" => fishhook_reversal_roll_rate_rps, "deg/s", Rule::Positive, DEG;
-            },
-        ),
-        (
-            "curb",
-            fields! { Params<f64>;
-                "y_m" => curb_y_m, "m", Rule::Any, 1.0;
-                "height_m" => curb_height_m, "m", Rule::Positive, 1.0;
-                "stiffness" => curb_stiffness, "N/m^n", Rule::Positive, 1.0;
-                "exponent" => curb_exponent, "-", Rule::Positive, 1.0;
-                "restitution" => curb_restitution, "-", Rule::OpenClosed(0.0, 1.0), 1.0;
-            },
-        ),
-        (
-            "simulation",
-            fields! { Params<f64>;
-                "gravity_mps2" => gravity_mps2, "m/s²", Rule::Positive, 1.0;
-            },
-        ),
-    ]
 }
 
 /// Tire coefficients that may not vary, with the reason.
@@ -520,54 +389,10 @@ fn single(path: &str, f: &Field, offset: usize, nominal: f64) -> ParamTarget {
     }
 }
 
-/// Every vehicle and scenario input field that lands in one `Params<f64>` word, for `n_axles`
-/// axles: `(path, word index, a)` with `word = a · file value`. For naming the field that makes
-/// a derived value overflow (`scenario::overflow`).
-pub(crate) fn input_words(n_axles: usize) -> Vec<(String, usize, f64)> {
-    let mut out: Vec<(String, usize, f64)> = body_fields()
-        .iter()
-        .map(|f| (format!("body.{}", f.name), f.offset / WORD, f.a))
-        .collect();
-    for i in 0..n_axles {
-        for f in axle_fields() {
-            out.push((format!("axle[{i}].{}", f.name), axle_word(i, f.offset), f.a));
-        }
-        for f in suspension_fields() {
-            out.push((
-                format!("axle[{i}].suspension.{}", f.name),
-                axle_word(i, f.offset),
-                f.a,
-            ));
-        }
-    }
-    for (t, fs) in scenario_fields() {
-        out.extend(
-            fs.iter()
-                .map(|f| (format!("{t}.{}", f.name), f.offset / WORD, f.a)),
-        );
-    }
-    out
-}
-
-fn axle_word(i: usize, field_offset: usize) -> usize {
-    (offset_of!(Params<f64>, axles) + i * size_of::<AxleParams<f64>>() + field_offset) / WORD
-}
-
-/// The word of tire coefficient `name` in `Params<f64>`: set it alone through the file type and
-/// see which word changed (keeps this list in step with `TireFile`).
+/// The word of tire coefficient `name` in `Params<f64>`: its place in the coefficient table.
 fn tire_word(name: &str) -> Option<usize> {
-    let mut v = serde_json::to_value(TireFile::default()).ok()?;
-    let obj = v.as_object_mut()?;
-    if !obj.contains_key(name) || name == "file" || name == "preset" {
-        return None;
-    }
-    const MARK: f64 = 1.234_567_890_123_456_7e-123;
-    obj.insert(name.to_string(), Value::from(MARK));
-    let tf: TireFile = serde_json::from_value(v).ok()?;
-    let mut p = Params::<f64>::default();
-    tf.apply_to(&mut p.tire);
-    let words: &[f64] = bytemuck::cast_slice(std::slice::from_ref(&p));
-    words.iter().position(|w| *w == MARK)
+    let i = TIRE_COEFFS.iter().position(|c| c.name == name)?;
+    Some(offset_of!(Params<f64>, tire) / WORD + i)
 }
 
 fn find<'a>(fs: &'a [Field], name: &str) -> Option<&'a Field> {
@@ -585,102 +410,4 @@ fn unknown(path: &str, hint: &str) -> String {
 fn number(v: &Value, label: &str) -> Result<f64, String> {
     v.as_f64()
         .ok_or_else(|| format!("{label} is not set in this scenario: nothing to vary"))
-}
-
-/// The cross-field rules of the scenario validation that a varied parameter can break, on a run's
-/// finalized parameters: every word finite, the static checks (positive static loads, gas springs
-/// not bottoming out), roll centres below the sprung CG, roof above the sills, the road-wheel
-/// angle at full steer below 90°, the time step against the stiffest wheel-hop mode, the curb
-/// outside the wheels, the steering start before the end and a road `Gd(n0)` ≥ 0. Returns the
-/// violations as `(field, reason)`.
-pub fn check_run_params(p: &Params<f64>, extras: &RunExtras) -> Vec<(String, String)> {
-    use crate::scenario::check::Ck;
-    let mut out = Vec::new();
-    let words: &[f64] = bytemuck::cast_slice(std::slice::from_ref(p));
-    if let Some(k) = words.iter().position(|w| !w.is_finite()) {
-        out.push((
-            String::new(),
-            format!("the run's parameters are not all finite (word {k})"),
-        ));
-        return out;
-    }
-    let mut ck = Ck::new("", "");
-    crate::scenario::vehicle::static_checks(p, &mut ck);
-    out.extend(ck.errs.into_iter().map(|v| (v.field, v.reason)));
-    let n = p.axle_count();
-    for (i, a) in p.axles[..n].iter().enumerate() {
-        if a.roll_centre_height_m >= p.sprung_cg_height_m {
-            out.push((
-                format!("axle[{i}].roll_centre_height_m"),
-                format!(
-                    "{} m is not below the sprung CG (body.cg_height_m = {} m)",
-                    a.roll_centre_height_m, p.sprung_cg_height_m
-                ),
-            ));
-        }
-        let w = crate::scenario::vehicle::wheel_hop_omega(a);
-        if w * p.dt_s > DT_OMEGA_LIMIT {
-            out.push((
-                format!("axle[{i}]"),
-                format!(
-                    "its wheel-hop mode ({:.1} Hz) is too stiff for simulation.dt_s = {} s",
-                    w / (2.0 * PI),
-                    p.dt_s
-                ),
-            ));
-        }
-    }
-    out.extend(crate::scenario::stiffness::contact_violations(p));
-    if p.body_roof_height_m <= p.body_bottom_height_m {
-        out.push((
-            "body.roof_height_m".into(),
-            format!(
-                "{} m is not above body.sill_height_m = {} m",
-                p.body_roof_height_m, p.body_bottom_height_m
-            ),
-        ));
-    }
-    let road_wheel_deg = (p.swa_max_rad / p.steering_ratio).to_degrees();
-    if road_wheel_deg >= 90.0 {
-        out.push((
-            "body.steering_ratio".into(),
-            format!(
-                "{} gives a road-wheel angle of {road_wheel_deg:.1}° at full steer (must be < 90°)",
-                p.steering_ratio
-            ),
-        ));
-    }
-    if p.curb_active > 0.0 {
-        let t = p.axles[..n]
-            .iter()
-            .map(|a| a.half_track_m)
-            .fold(0.0, f64::max);
-        if p.curb_y_m == 0.0 || p.curb_y_m.abs() <= t {
-            out.push((
-                "curb.y_m".into(),
-                format!(
-                    "the curb at {} m is inside the wheels (half track {t} m)",
-                    p.curb_y_m
-                ),
-            ));
-        }
-    }
-    if p.maneuver_kind as u32 != crate::model::params::maneuver_kind::TABLE
-        && p.maneuver_kind as u32 != crate::model::params::maneuver_kind::NONE
-        && p.steer_start_s >= p.t_end_s
-    {
-        out.push((
-            "maneuver.start_s".into(),
-            format!(
-                "{} s is not before the end of the simulation (t_end_s = {} s)",
-                p.steer_start_s, p.t_end_s
-            ),
-        ));
-    }
-    if let Some(gd) = extras.road_gd_n0_m3 {
-        if !(gd.is_finite() && gd >= 0.0) {
-            out.push(("road.gd_n0_m3".into(), format!("must be ≥ 0 m³, got {gd}")));
-        }
-    }
-    out
 }

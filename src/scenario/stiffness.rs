@@ -10,7 +10,7 @@
 //! inputs (k = 1e308) give a too-stiff verdict, never an overflow.
 
 use crate::model::params::Params;
-use crate::scenario::validate::DT_OMEGA_LIMIT;
+use crate::scenario::common::DT_OMEGA_LIMIT;
 
 /// Impact speed of the contact check, m/s (a body striking the ground in a rollover, a wheel
 /// sliding into a curb).

@@ -8,11 +8,11 @@
 //! checked per run by [`crate::scenario::param_path::check_run_params`] before a sweep starts.
 
 use crate::scenario::check::{Ck, Rule};
+use crate::scenario::common::axis;
 use crate::scenario::file::{
     DistKind, GridAxis, GridAxisFile, SampledParamFile, SamplingFile, ScenarioFile, ValueMode,
 };
 use crate::scenario::param_path::{resolve, Context, ParamTarget};
-use crate::scenario::validate::axis;
 use crate::sweep::dist::{normal_interval_mass, Dist, MIN_TRUNCATED_MASS, NORMAL_CUT_SD};
 
 /// Most runs per cell (the per-cell buffer of max |LTR| values for `ltr_p95` is 8 bytes a run).

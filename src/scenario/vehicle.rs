@@ -7,11 +7,12 @@ use std::path::{Path, PathBuf};
 use crate::model::params::{spring_kind, AxleParams, Params, MAX_AXLES};
 use crate::model::tire::TireCoeffs;
 use crate::scenario::check::{Ck, Rule};
+use crate::scenario::common::join_clean;
 use crate::scenario::file::{
     defaults, AxleFile, BodyFile, SpringKind, SuspensionFile, TireFile, VehicleFile,
 };
+use crate::scenario::run_rules::{static_checks, wheel_hop_omega};
 use crate::scenario::tir::{parse_tir, TirError};
-use crate::scenario::validate::join_clean;
 
 /// A checked vehicle: its part of the parameters (not finalized) and its resolved file.
 pub(crate) struct Vehicle {
@@ -271,19 +272,6 @@ pub(crate) fn vehicle(
         wheel_hop,
         max_half_track_m: max_half_track,
     })
-}
-
-/// The highest natural frequency of an axle on its tires and springs, rad/s: the larger of the
-/// unsprung heave `2(n·k_t + k_s)/m_u` and roll `(2n·k_t·t² + 2k_s·b² + k_arb)/I_u` modes.
-pub(crate) fn wheel_hop_omega(a: &AxleParams<f64>) -> f64 {
-    let kt = a.tires_per_side * a.tire_vertical_stiffness_npm;
-    let ks = a.spring_rate_npm;
-    let heave = 2.0 * (kt + ks) / a.unsprung_mass_kg;
-    let t = a.half_track_m;
-    let bs = a.spring_half_spacing_m;
-    let roll =
-        (2.0 * kt * t * t + 2.0 * ks * bs * bs + a.arb_nmprad) / a.unsprung_roll_inertia_kgm2;
-    heave.max(roll).sqrt()
 }
 
 fn tire_coeffs(
@@ -756,58 +744,5 @@ fn resolved_axle(a: &AxleParams<f64>, steered: bool, ackermann: f64, share: f64)
             limit_stiffness_length_m: Some(a.limit_stiffness_length_m),
             limit_damping_length_m: Some(a.limit_damping_length_m),
         }),
-    }
-}
-
-/// Checks on the finalized parameters: positive static loads and gas springs that do not bottom
-/// out within their travel limit.
-pub(crate) fn static_checks(p: &Params<f64>, ck: &mut Ck) {
-    for i in 0..p.axle_count() {
-        let a = &p.axles[i];
-        let sides = [
-            a.static_tire_load_left_n,
-            a.static_tire_load_right_n,
-            a.static_spring_left_n,
-            a.static_spring_right_n,
-        ];
-        if !sides.iter().all(|f| *f > 0.0) {
-            let total = a.static_tire_load_left_n + a.static_tire_load_right_n;
-            let (field, why) = if total - a.unsprung_mass_kg * p.gravity_mps2 <= 0.0 {
-                (
-                    "body.cg_x_m",
-                    "the sprung CG must lie between the first and the last axle",
-                )
-            } else {
-                (
-                    "body.cg_lateral_m",
-                    "the sprung CG must lie within the track",
-                )
-            };
-            ck.push(
-                field,
-                format!(
-                    "axle[{i}] would carry a static load ≤ 0 (tires left {:.1} N, right {:.1} N; \
-                     springs left {:.1} N, right {:.1} N): {why}",
-                    sides[0], sides[1], sides[2], sides[3]
-                ),
-            );
-        }
-        if a.spring_kind as u32 == spring_kind::GAS {
-            let x_max = a.gas_volume_m3 / a.gas_area_m2;
-            for x_s in [a.gas_static_x_left_m, a.gas_static_x_right_m] {
-                if x_s.is_finite() && x_s + a.travel_limit_m >= x_max {
-                    ck.push(
-                        &format!("axle[{i}].suspension.gas_p0_pa"),
-                        format!(
-                            "the gas spring bottoms out within its travel limit: static compression \
-                             {x_s:.4} m + travel_limit_m {} m ≥ V0/A = {x_max:.4} m (raise gas_p0_pa \
-                             or gas_volume_m3)",
-                            a.travel_limit_m
-                        ),
-                    );
-                    break;
-                }
-            }
-        }
     }
 }
