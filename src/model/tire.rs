@@ -142,7 +142,8 @@ macro_rules! pac2002_table {
             lhy: "SCALING_COEFFICIENTS" "LHY" => Some(1.0),
             /// `LVY`: scale of the Fy vertical shift, –.
             lvy: "SCALING_COEFFICIENTS" "LVY" => Some(1.0),
-            /// `KPUMIN` ([LONG_SLIP_RANGE]): smallest valid longitudinal slip, –.
+            /// `KPUMIN` ([LONG_SLIP_RANGE]): smallest valid longitudinal slip, – (a range with its
+            /// maximum not above its minimum, as the default 0, 0, limits nothing).
             kpumin: "LONG_SLIP_RANGE" "KPUMIN" => Some(0.0),
             /// `KPUMAX`: largest valid longitudinal slip, –.
             kpumax: "LONG_SLIP_RANGE" "KPUMAX" => Some(0.0),
@@ -150,14 +151,16 @@ macro_rules! pac2002_table {
             alpmin: "SLIP_ANGLE_RANGE" "ALPMIN" => Some(0.0),
             /// `ALPMAX`: largest valid slip angle, rad.
             alpmax: "SLIP_ANGLE_RANGE" "ALPMAX" => Some(0.0),
-            /// `CAMMIN` ([INCLINATION_ANGLE_RANGE]): smallest valid inclination (camber), rad.
+            /// `CAMMIN` ([INCLINATION_ANGLE_RANGE]): smallest valid inclination (camber), rad; the
+            /// camber of every tire (a lifted vehicle's tilt included) is limited to [CAMMIN, CAMMAX].
             cammin: "INCLINATION_ANGLE_RANGE" "CAMMIN" => Some(0.0),
             /// `CAMMAX`: largest valid inclination (camber), rad.
             cammax: "INCLINATION_ANGLE_RANGE" "CAMMAX" => Some(0.0),
-            /// `FZMIN` ([VERTICAL_FORCE_RANGE]): smallest allowed wheel load, N (read, not applied: see
-            /// [`limit_inputs`]).
+            /// `FZMIN` ([VERTICAL_FORCE_RANGE]): smallest allowed wheel load, N (read, not applied:
+            /// see [`crate::model::tire::limit_inputs`]).
             fzmin: "VERTICAL_FORCE_RANGE" "FZMIN" => Some(0.0),
-            /// `FZMAX`: largest allowed wheel load, N.
+            /// `FZMAX`: largest allowed wheel load, N: the largest load the Magic Formula is
+            /// evaluated at.
             fzmax: "VERTICAL_FORCE_RANGE" "FZMAX" => Some(0.0),
         }
     };

@@ -1,7 +1,8 @@
-//! The cross-field rules on a vehicle's finalized parameters, written once on [`Params`] and run
-//! on the scenario's template and on every sampled run: positive static loads, gas springs that do
-//! not bottom out, the wheel-hop mode against the time step, and the per-run rules of
-//! [`check_run_params`].
+//! The cross-field rules on a vehicle's finalized parameters, run on the scenario's template and
+//! on every sampled run: positive static loads, gas springs that do not bottom out, the wheel-hop
+//! mode against the time step, and the per-run rules of [`check_run_params`]. (The roll centre
+//! below the CG, the roof above the sills and the road-wheel angle are still also checked on the
+//! files in `vehicle.rs`, with their own messages.)
 
 use std::f64::consts::PI;
 
