@@ -8,7 +8,6 @@
 
 pub mod backend;
 pub mod bench;
-pub mod cli;
 pub mod fsio;
 pub mod model;
 pub mod rating;

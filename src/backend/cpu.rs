@@ -98,6 +98,10 @@ impl Backend for Cpu {
         Ok(self.outcomes(batch))
     }
 
+    fn is_reference(&self) -> bool {
+        self.precision == Precision::F64
+    }
+
     fn run_counting(
         &self,
         batch: &Batch,

@@ -4,6 +4,11 @@
 pub mod cpu;
 pub mod cpu_simd;
 pub mod gpu;
+pub mod select;
+
+pub use cpu::Cpu;
+pub use gpu::Gpu;
+pub use select::{select, Choice, Request, SelectError};
 
 use crate::model::params::Params;
 use crate::model::run::Outcome;
@@ -39,6 +44,31 @@ pub enum Precision {
 #[error("{0}")]
 pub struct BackendError(pub String);
 
+/// How a backend wants a sweep cut into chunks by default (the outputs never depend on it): at
+/// least `min_runs` and at most `max_runs` runs per chunk, at most `road_budget_bytes` of road
+/// profiles per chunk.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ChunkHint {
+    pub min_runs: u64,
+    pub max_runs: u64,
+    pub road_budget_bytes: u64,
+}
+
+impl ChunkHint {
+    /// The CPU backends: any chunk size from 1, at most 4096 runs and 64 MiB of roads.
+    pub const CPU: ChunkHint = ChunkHint {
+        min_runs: 1,
+        max_runs: 4096,
+        road_budget_bytes: 64 << 20,
+    };
+    /// The GPU: lockstep batches want many vehicles (4096 to 16384) and may hold 128 MiB of roads.
+    pub const GPU: ChunkHint = ChunkHint {
+        min_runs: 4096,
+        max_runs: 16384,
+        road_budget_bytes: 2 * (64 << 20),
+    };
+}
+
 /// A backend integrates batches into per-run outcomes, in job order.
 pub trait Backend {
     /// Short name (`cpu`, `gpu`).
@@ -47,6 +77,29 @@ pub trait Backend {
     fn device(&self) -> String;
     /// Runs every job of the batch; one outcome per job, in job order.
     fn run(&self, batch: &Batch) -> Result<Vec<Outcome>, BackendError>;
+
+    /// How a sweep's default chunks are sized for this backend. Default: [`ChunkHint::CPU`].
+    fn chunk_hint(&self) -> ChunkHint {
+        ChunkHint::CPU
+    }
+
+    /// Whether this backend is the f64 reference the others are compared with (`validate` then
+    /// tests the CPU's f32 path instead). Default: no.
+    fn is_reference(&self) -> bool {
+        false
+    }
+
+    /// The time history of one run as this backend computes it, where it has its own (the GPU
+    /// kernel's f32 history); `None`: the backend has none, and the f64 reference
+    /// (`model::run::trace`) stands for it.
+    fn own_trace(
+        &self,
+        _params: &Params<f64>,
+        _road: Option<&crate::model::road::RoadProfile>,
+        _every: usize,
+    ) -> Option<Result<(Vec<crate::model::run::TraceRow>, Outcome), BackendError>> {
+        None
+    }
 
     /// [`Backend::run`], adding to `finished` the jobs done while the batch runs (the progress
     /// bar reads it from another thread). Default: all at once at the end.

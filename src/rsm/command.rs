@@ -24,14 +24,13 @@ use std::process::ExitCode;
 
 use serde_json::{json, Value};
 
-use crate::cli::CliError;
 use crate::report::csv_out::num;
 use crate::report::html::{self, Figure, Page};
 use crate::report::plot;
 use crate::report::write_atomic;
 
 use super::analysis::{analyse, Analysis, Method, SafeAt, Settings, Verdicts};
-use super::error::RsmError;
+use super::error::{FitError, RsmError};
 use super::figures;
 use super::root::Crossing;
 use super::runs::{cells_from_file, cells_from_runs, select, Table};
@@ -98,7 +97,7 @@ pub const FILES: [&str; 6] = [
     "report.html",
 ];
 
-fn input_err(e: RsmError, file: &str, opts: &FitOptions) -> CliError {
+fn input_err(e: RsmError, file: &str, opts: &FitOptions) -> FitError {
     let msg = match &e {
         RsmError::Input { .. } => e.to_string(),
         RsmError::Order { .. } => format!("{file}: --order: {e}"),
@@ -108,11 +107,7 @@ fn input_err(e: RsmError, file: &str, opts: &FitOptions) -> CliError {
         ),
         _ => format!("{file}: {}: {e}", opts.response),
     };
-    CliError::Input(msg)
-}
-
-fn io_err(path: &Path, e: std::io::Error) -> CliError {
-    CliError::Failed(format!("{}: {e}", path.display()))
+    FitError::Input(msg)
 }
 
 /// Every file `fit` may write in its output folder.
@@ -126,7 +121,7 @@ const FIT_OUTPUTS: [&str; 6] = [
 ];
 
 /// `rollsweep fit`.
-pub fn fit(opts: &FitOptions) -> Result<ExitCode, CliError> {
+pub fn fit(opts: &FitOptions) -> Result<ExitCode, FitError> {
     let runs_path = if opts.input.is_dir() {
         opts.input.join("runs.csv")
     } else {
@@ -134,7 +129,7 @@ pub fn fit(opts: &FitOptions) -> Result<ExitCode, CliError> {
     };
     let file = runs_path.display().to_string();
     if !runs_path.is_file() {
-        return Err(CliError::Input(format!(
+        return Err(FitError::Input(format!(
             "{file}: file: not found (give a sweep folder with runs.csv, or a runs.csv file)"
         )));
     }
@@ -157,7 +152,7 @@ pub fn fit(opts: &FitOptions) -> Result<ExitCode, CliError> {
         }
     }
     if !bad.is_empty() {
-        return Err(CliError::Input(bad.join("\n")));
+        return Err(FitError::Input(bad.join("\n")));
     }
     let dir = runs_path
         .parent()
@@ -199,13 +194,12 @@ pub fn fit(opts: &FitOptions) -> Result<ExitCode, CliError> {
             .as_ref()
             .map(|r| cells_from_runs(&a.selection.all_x, r))
     });
-    let plot_err = |e: plot::PlotError| CliError::Failed(e.to_string());
     let map_svg = match &cells {
-        Some(c) => Some(plot::probability_map(&figures::probability_map(&a, c)).map_err(plot_err)?),
+        Some(c) => Some(plot::probability_map(&figures::probability_map(&a, c))?),
         None => None,
     };
-    let contour_svg = plot::contour_plot(&figures::contour_plot(&a)).map_err(plot_err)?;
-    let resid_svg = plot::residual_plot(&figures::residual_plot(&a)).map_err(plot_err)?;
+    let contour_svg = plot::contour_plot(&figures::contour_plot(&a))?;
+    let resid_svg = plot::residual_plot(&figures::residual_plot(&a))?;
     let csv = threshold_csv(&a);
     let mut written: Vec<&str> = vec!["rsm.json", "threshold.csv"];
     if map_svg.is_some() {
@@ -223,10 +217,10 @@ pub fn fit(opts: &FitOptions) -> Result<ExitCode, CliError> {
     );
 
     // Checked (and created) only now, so that a fit refused above leaves no folder behind.
-    crate::fsio::prepare_output_dir("--out", &out, &FIT_OUTPUTS).map_err(CliError::Input)?;
+    crate::fsio::prepare_output_dir("--out", &out, &FIT_OUTPUTS).map_err(FitError::Input)?;
     let put = |name: &str, bytes: &[u8]| {
         let p = out.join(name);
-        write_atomic(&p, bytes).map_err(|e| io_err(&p, e))
+        write_atomic(&p, bytes).map_err(|source| FitError::Write { path: p, source })
     };
     put(
         "rsm.json",

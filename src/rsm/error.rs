@@ -45,3 +45,29 @@ impl RsmError {
         }
     }
 }
+
+/// Why `fit` did not write its outputs: bad input (exit 2) — including an [`RsmError`] put in the
+/// words of the command's file and options — or a failure to draw or write them (exit 1).
+#[derive(Debug, thiserror::Error)]
+pub enum FitError {
+    /// Bad input: `FILE: FIELD: REASON` lines.
+    #[error("{0}")]
+    Input(String),
+    /// A figure could not be drawn.
+    #[error(transparent)]
+    Plot(#[from] crate::report::plot::PlotError),
+    /// An output file could not be written.
+    #[error("{}: {source}", path.display())]
+    Write {
+        path: std::path::PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+impl FitError {
+    /// Whether the input was at fault (exit 2) rather than the work (exit 1).
+    pub fn is_input(&self) -> bool {
+        matches!(self, FitError::Input(_))
+    }
+}

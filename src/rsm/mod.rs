@@ -39,7 +39,7 @@ pub mod verdict;
 pub use analysis::{analyse, Analysis, Method, Settings};
 pub use command::{fit, FitOptions};
 pub use design::{Coding, Polynomial, Terms};
-pub use error::RsmError;
+pub use error::{FitError, RsmError};
 pub use logistic::{fit_logistic, fit_logistic_auto, LogisticFit};
 pub use root::{brent, first_crossing, Crossing};
 pub use runs::{select, Selection, Table};

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicU64;
 use std::time::Instant;
 
-use crate::backend::Backend;
+use crate::backend::{Backend, ChunkHint};
 use crate::sweep::assemble::Assembler;
 use crate::sweep::error::{io, SweepError};
 use crate::sweep::interrupt;
@@ -28,12 +28,6 @@ use crate::sweep::table::{runs_header, runs_row, RowLayout};
 
 /// Planned vehicle-steps a CPU chunk aims at (a few seconds of work per chunk).
 pub const CHUNK_TARGET_STEPS: u64 = 2_000_000;
-/// Most runs in a default chunk: CPU.
-pub const CHUNK_MAX_RUNS_CPU: u64 = 4096;
-/// Most runs in a default chunk: GPU (lockstep batches want many vehicles).
-pub const CHUNK_MAX_RUNS_GPU: u64 = 16384;
-/// Road memory a default chunk may hold, bytes.
-pub const CHUNK_ROAD_BUDGET_BYTES: u64 = 64 << 20;
 
 /// The files a sweep (or a merge) writes in its output folder.
 pub const OUTPUT_FILES: [&str; 3] = ["runs.csv", "cells.csv", "summary.json"];
@@ -60,20 +54,13 @@ pub struct Options {
 }
 
 /// The default chunk size: about [`CHUNK_TARGET_STEPS`] planned vehicle-steps, at least 4 runs
-/// per thread, at most [`CHUNK_MAX_RUNS_CPU`] (GPU: at least 4096, at most
-/// [`CHUNK_MAX_RUNS_GPU`]) and at most [`CHUNK_ROAD_BUDGET_BYTES`] of roads (×2 on a GPU).
-pub fn default_chunk_runs(steps_per_run: u64, road_bytes_per_run: usize, backend: &str) -> u64 {
+/// per thread, within the backend's [`ChunkHint`] (runs per chunk and road memory per chunk).
+pub fn default_chunk_runs(steps_per_run: u64, road_bytes_per_run: usize, hint: ChunkHint) -> u64 {
     let threads = rayon::current_num_threads() as u64;
-    let gpu = backend == "gpu";
     let by_work = (CHUNK_TARGET_STEPS / steps_per_run.max(1)).max(4 * threads);
-    let (floor, cap, budget) = if gpu {
-        (4096, CHUNK_MAX_RUNS_GPU, 2 * CHUNK_ROAD_BUDGET_BYTES)
-    } else {
-        (1, CHUNK_MAX_RUNS_CPU, CHUNK_ROAD_BUDGET_BYTES)
-    };
-    let mut c = by_work.max(floor).min(cap);
+    let mut c = by_work.max(hint.min_runs).min(hint.max_runs);
     if road_bytes_per_run > 0 {
-        c = c.min(budget / road_bytes_per_run as u64);
+        c = c.min(hint.road_budget_bytes / road_bytes_per_run as u64);
     }
     c.max(1)
 }
@@ -93,7 +80,7 @@ pub fn execute(plan: &Plan, backend: &dyn Backend, opts: &Options) -> Result<Sum
         default_chunk_runs(
             plan.steps_per_run(),
             plan.road_bytes_per_run(),
-            backend.name(),
+            backend.chunk_hint(),
         )
     });
     let key = JournalKey {

@@ -13,7 +13,7 @@ use rayon::prelude::*;
 
 use crate::backend::{Batch, Job};
 use crate::model::params::Params;
-use crate::model::road::{generate, RoadSpec};
+use crate::model::road::{generate, RoadProfile, RoadSpec};
 use crate::model::run::step_count;
 use crate::scenario::param_path::{check_run_params, RunExtras};
 use crate::scenario::sweep_spec::MAX_SAMPLES;
@@ -136,6 +136,29 @@ impl<'a> Plan<'a> {
                 .map(|(a, i)| a.values[*i as usize])
                 .collect(),
         }
+    }
+
+    /// The cell at grid indices `idx` (speed, steering-wheel angle, then each further axis, in
+    /// the scenario's order; missing trailing indices are 0): the inverse of [`Plan::cell`].
+    /// `None` when an index is beyond its axis.
+    pub fn cell_at(&self, idx: &[u64]) -> Option<u64> {
+        if idx.len() > self.dims.len() {
+            return None;
+        }
+        let mut c = 0u64;
+        for (k, &n) in self.dims.iter().enumerate() {
+            let i = idx.get(k).copied().unwrap_or(0);
+            if i >= n {
+                return None;
+            }
+            c = c * n + i;
+        }
+        Some(c)
+    }
+
+    /// The road realization run (cell, sample) drives on, for its road `spec`.
+    pub fn road(&self, spec: &RoadSpec, cell: u64, sample: u64) -> RoadProfile {
+        road_realization(spec, self.seed, cell, sample)
     }
 
     /// Whether anything differs between the samples of a cell: a sampled parameter with a
@@ -393,9 +416,7 @@ impl<'a> Plan<'a> {
             .map(|r| {
                 let (c, s) = (r / self.samples, r % self.samples);
                 let run = self.run(c, s);
-                let road = run
-                    .road
-                    .map(|spec| generate(&spec, road_seed(self.seed, c as usize, s as usize)));
+                let road = run.road.map(|spec| self.road(&spec, c, s));
                 (run.params, road, run.values)
             })
             .collect();
@@ -411,6 +432,12 @@ impl<'a> Plan<'a> {
         }
         (batch, values)
     }
+}
+
+/// The road realization of run (cell, sample) under master seed `seed`; `cell = u64::MAX` is the
+/// road of no cell (`trace` off the grid).
+pub fn road_realization(spec: &RoadSpec, seed: u64, cell: u64, sample: u64) -> RoadProfile {
+    generate(spec, road_seed(seed, cell as usize, sample as usize))
 }
 
 /// One `FIELD: REASON` line per violation of the per-run rules (an empty field is the sampling).

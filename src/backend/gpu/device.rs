@@ -336,6 +336,24 @@ impl Backend for Gpu {
             .map_err(|e| crate::backend::BackendError(e.to_string()))
     }
 
+    fn chunk_hint(&self) -> crate::backend::ChunkHint {
+        crate::backend::ChunkHint::GPU
+    }
+
+    /// [`Gpu::trace`]: the kernel's own f32 history.
+    fn own_trace(
+        &self,
+        params: &crate::model::params::Params<f64>,
+        road: Option<&crate::model::road::RoadProfile>,
+        every: usize,
+    ) -> Option<Result<(Vec<crate::model::run::TraceRow>, Outcome), crate::backend::BackendError>>
+    {
+        Some(
+            self.trace(params, road, every)
+                .map_err(|e| crate::backend::BackendError(e.to_string())),
+        )
+    }
+
     /// [`Gpu::try_run`], reporting the vehicles finished after every round of dispatches.
     fn run_counting(
         &self,
