@@ -5,6 +5,24 @@
 //! the vehicle model (`model`: road contact, one side lifted, airborne, rolled over) into per-run
 //! outcomes; a sweep (`sweep`) aggregates them per grid cell; `report` writes CSV, JSON and plots;
 //! `rating` gives NHTSA's rollover resistance rating from the static stability factor.
+//!
+//! As a library: load a scenario, plan its sweep, run it in memory on a backend.
+//!
+//! ```no_run
+//! use rollsweep::{Backend, Cpu, Plan};
+//!
+//! let scn = rollsweep::scenario::load("scenarios/eger_curb_trip.toml".as_ref())?;
+//! let plan = Plan::new(&scn, scn.samples, scn.seed)?;
+//! plan.validate()?;
+//! let cpu = Cpu::default();
+//! let results = rollsweep::sweep(&plan, &cpu)?;
+//! for (c, cell) in results.cells.iter().enumerate() {
+//!     let v = plan.cell(c as u64);
+//!     println!("{} m/s, {}°: P(rollover) = {:.2}", v.speed_mps, v.swa_deg, cell.p_rollover);
+//! }
+//! println!("{} runs on {}", results.outcomes.len(), cpu.device());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod backend;
 pub mod bench;
@@ -16,3 +34,9 @@ pub mod rsm;
 pub mod scenario;
 pub mod sweep;
 pub mod validate;
+
+pub use backend::{Backend, Cpu, Gpu};
+pub use model::run::Outcome;
+pub use scenario::Scenario;
+pub use sweep::plan::Plan;
+pub use sweep::{sweep, Results};

@@ -399,11 +399,11 @@ pub fn compare(
     assert!(drives.len() == n && labels.len() == n);
     let g = tested.run(batch)?;
     if g.len() != n {
-        return Err(BackendError(format!(
-            "backend {} returned {} outcomes for {n} runs",
-            tested.name(),
-            g.len()
-        )));
+        return Err(BackendError::OutcomeCount {
+            backend: tested.name(),
+            got: g.len(),
+            runs: n,
+        });
     }
     let c32 = Cpu {
         precision: crate::backend::Precision::F32,

@@ -249,3 +249,50 @@ fn road_prints_a_periodic_profile_and_refuses_a_bad_class() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("--class"));
 }
+
+/// The library's in-memory sweep (`rollsweep::sweep`) gives the cell statistics `run` writes to
+/// cells.csv, computed from the outcomes without any CSV text: the same runs, rollovers,
+/// probabilities and LTR / roll statistics, bit for bit.
+#[test]
+fn in_memory_sweep_gives_the_cells_run_writes() {
+    use rollsweep::{Cpu, Plan};
+    let path = "scenarios/suv_jturn.toml";
+    let scn = rollsweep::scenario::load(Path::new(env!("CARGO_MANIFEST_DIR")).join(path).as_ref())
+        .expect("bundled scenario");
+    let plan = Plan::new(&scn, scn.samples, scn.seed).unwrap();
+    plan.validate().unwrap();
+    let results = rollsweep::sweep(&plan, &Cpu::default()).expect("CPU sweep");
+    assert_eq!(results.outcomes.len() as u64, plan.runs());
+    assert_eq!(results.cells.len() as u64, plan.cells());
+
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let o = rollsweep(&["run", path, "--backend", "cpu", "--quiet", "--out", out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (h, rows) = csv(&std::fs::read_to_string(dir.path().join("cells.csv")).unwrap());
+    assert_eq!(rows.len(), results.cells.len());
+    let mut rolled = 0;
+    for (row, cell) in rows.iter().zip(&results.cells) {
+        let f = |name: &str| row[col(&h, name)].parse::<f64>().unwrap();
+        assert_eq!(f("runs"), cell.runs as f64);
+        assert_eq!(f("rollovers"), cell.rollovers as f64);
+        assert_eq!(f("non_finite"), cell.non_finite as f64);
+        assert_eq!(f("undecided"), cell.undecided as f64);
+        for (name, v) in [
+            ("p_rollover", cell.p_rollover),
+            ("p_lift_off", cell.p_lift_off),
+            ("ltr_mean", cell.ltr_mean),
+            ("ltr_p95", cell.ltr_p95),
+            ("roll_mean_deg", cell.roll_mean_deg),
+        ] {
+            assert_eq!(f(name).to_bits(), v.to_bits(), "{name}: {row:?}");
+        }
+        rolled += cell.rollovers;
+    }
+    // The comparison covers both verdicts.
+    assert!(
+        rolled > 0 && rolled < plan.runs(),
+        "{rolled} of {} rolled",
+        plan.runs()
+    );
+}

@@ -37,7 +37,7 @@ impl Error {
         match self {
             Error::Input(_) | Error::Scenario(_) => true,
             Error::Failed(_) => false,
-            Error::Sweep(e) => matches!(e, SweepError::Input(_)),
+            Error::Sweep(e) => e.is_input(),
             Error::Fit(e) => e.is_input(),
             Error::Bench(e) => e.is_input(),
         }

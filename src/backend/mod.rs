@@ -40,9 +40,19 @@ pub enum Precision {
 
 /// Why a backend could not finish a batch (a GPU device lost, out of memory, …). A failed batch is
 /// an error, never a batch of wrong numbers.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{0}")]
-pub struct BackendError(pub String);
+#[derive(Debug, thiserror::Error)]
+pub enum BackendError {
+    /// The GPU failed (wgpu's reason).
+    #[error(transparent)]
+    Gpu(#[from] gpu::GpuError),
+    /// A backend returned another number of outcomes than the batch has jobs.
+    #[error("backend {backend} returned {got} outcomes for {runs} runs")]
+    OutcomeCount {
+        backend: &'static str,
+        got: usize,
+        runs: usize,
+    },
+}
 
 /// How a backend wants a sweep cut into chunks by default (the outputs never depend on it): at
 /// least `min_runs` and at most `max_runs` runs per chunk, at most `road_budget_bytes` of road

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicU64;
 use std::time::Instant;
 
-use crate::backend::{Backend, ChunkHint};
+use crate::backend::{Backend, BackendError, ChunkHint};
 use crate::sweep::assemble::Assembler;
 use crate::sweep::error::{io, SweepError};
 use crate::sweep::interrupt;
@@ -150,34 +150,23 @@ pub fn execute(plan: &Plan, backend: &dyn Backend, opts: &Options) -> Result<Sum
         let finished = AtomicU64::new(0);
         let outcomes = progress
             .watch(&finished, || backend.run_counting(&batch, &finished))
-            .map_err(|e| {
-                SweepError::Failed(format!(
-                "backend {} failed in chunk {k} (runs {}..{}): {e}; the chunks done are kept in {} \
-                 for --resume",
-                backend.name(),
-                r.start,
-                r.end,
-                opts.out.join(crate::sweep::journal::JOURNAL_DIR).display()
-            ))
+            .map_err(|source| SweepError::Backend {
+                backend: backend.name(),
+                chunk: k,
+                runs: r.clone(),
+                journal: opts.out.join(crate::sweep::journal::JOURNAL_DIR),
+                source,
             })?;
         if outcomes.len() != batch.jobs.len() {
-            return Err(SweepError::Failed(format!(
-                "backend {} returned {} outcomes for {} runs",
-                backend.name(),
-                outcomes.len(),
-                batch.jobs.len()
-            )));
+            return Err(SweepError::Batch(BackendError::OutcomeCount {
+                backend: backend.name(),
+                got: outcomes.len(),
+                runs: batch.jobs.len(),
+            }));
         }
         // Each run's vehicle SSF and tip angle when the vehicles differ (sampled, swept).
         let mut outcomes = outcomes;
-        if plan.varies() {
-            for (o, j) in outcomes.iter_mut().zip(&batch.jobs) {
-                o.vehicle_ssf = Some((
-                    j.params.static_stability_factor(),
-                    j.params.static_tip_angle_deg(),
-                ));
-            }
-        }
+        note_vehicle_ssf(plan, &batch, &mut outcomes);
         drop(batch);
         let integrate_s = t0.elapsed().as_secs_f64();
         let mut text = String::with_capacity(outcomes.len() * 200);
@@ -298,6 +287,22 @@ pub fn write_summary(out: &Path, s: &Summary) -> Result<(), SweepError> {
     crate::report::write_atomic(&p, s.to_json().as_bytes()).map_err(|e| io(&p, e))
 }
 
+/// Each run's vehicle SSF and tip angle where the vehicles differ (sampled, swept).
+pub(crate) fn note_vehicle_ssf(
+    plan: &Plan,
+    batch: &crate::backend::Batch,
+    outcomes: &mut [crate::model::run::Outcome],
+) {
+    if plan.varies() {
+        for (o, j) in outcomes.iter_mut().zip(&batch.jobs) {
+            o.vehicle_ssf = Some((
+                j.params.static_stability_factor(),
+                j.params.static_tip_angle_deg(),
+            ));
+        }
+    }
+}
+
 fn interrupted(out: &Path, n_chunks: u64, journal: &Journal) -> SweepError {
     let done = (0..n_chunks).filter(|k| journal.has_chunk(*k)).count();
     SweepError::Interrupted(format!(
@@ -308,8 +313,8 @@ fn interrupted(out: &Path, n_chunks: u64, journal: &Journal) -> SweepError {
 }
 
 fn journal_damaged(out: &Path, e: SweepError) -> SweepError {
-    SweepError::Failed(format!(
-        "the resume journal in {} is damaged: {e}; delete it and run again",
-        out.join(crate::sweep::journal::JOURNAL_DIR).display()
-    ))
+    SweepError::JournalDamaged {
+        journal: out.join(crate::sweep::journal::JOURNAL_DIR),
+        source: Box::new(e),
+    }
 }

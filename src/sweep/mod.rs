@@ -13,6 +13,7 @@ pub mod execute;
 pub mod grid;
 pub mod interrupt;
 pub mod journal;
+pub mod memory;
 pub mod merge;
 pub mod plan;
 pub mod progress;
@@ -23,3 +24,4 @@ pub mod summary;
 pub mod table;
 
 pub use error::SweepError;
+pub use memory::{sweep, Results};

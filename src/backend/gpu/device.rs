@@ -333,7 +333,7 @@ impl Backend for Gpu {
     /// [`Gpu::try_run`], its error in words.
     fn run(&self, batch: &Batch) -> Result<Vec<Outcome>, crate::backend::BackendError> {
         self.try_run(batch)
-            .map_err(|e| crate::backend::BackendError(e.to_string()))
+            .map_err(crate::backend::BackendError::from)
     }
 
     fn chunk_hint(&self) -> crate::backend::ChunkHint {
@@ -350,7 +350,7 @@ impl Backend for Gpu {
     {
         Some(
             self.trace(params, road, every)
-                .map_err(|e| crate::backend::BackendError(e.to_string())),
+                .map_err(crate::backend::BackendError::from),
         )
     }
 
@@ -361,6 +361,6 @@ impl Backend for Gpu {
         finished: &std::sync::atomic::AtomicU64,
     ) -> Result<Vec<Outcome>, crate::backend::BackendError> {
         self.run_with(batch, self.options, Some(finished))
-            .map_err(|e| crate::backend::BackendError(e.to_string()))
+            .map_err(crate::backend::BackendError::from)
     }
 }
