@@ -333,7 +333,25 @@ impl Backend for Gpu {
     /// [`Gpu::try_run`], its error in words.
     fn run(&self, batch: &Batch) -> Result<Vec<Outcome>, crate::backend::BackendError> {
         self.try_run(batch)
-            .map_err(|e| crate::backend::BackendError(e.to_string()))
+            .map_err(crate::backend::BackendError::from)
+    }
+
+    fn chunk_hint(&self) -> crate::backend::ChunkHint {
+        crate::backend::ChunkHint::GPU
+    }
+
+    /// [`Gpu::trace`]: the kernel's own f32 history.
+    fn own_trace(
+        &self,
+        params: &crate::model::params::Params<f64>,
+        road: Option<&crate::model::road::RoadProfile>,
+        every: usize,
+    ) -> Option<Result<(Vec<crate::model::run::TraceRow>, Outcome), crate::backend::BackendError>>
+    {
+        Some(
+            self.trace(params, road, every)
+                .map_err(crate::backend::BackendError::from),
+        )
     }
 
     /// [`Gpu::try_run`], reporting the vehicles finished after every round of dispatches.
@@ -343,6 +361,6 @@ impl Backend for Gpu {
         finished: &std::sync::atomic::AtomicU64,
     ) -> Result<Vec<Outcome>, crate::backend::BackendError> {
         self.run_with(batch, self.options, Some(finished))
-            .map_err(|e| crate::backend::BackendError(e.to_string()))
+            .map_err(crate::backend::BackendError::from)
     }
 }
