@@ -18,9 +18,9 @@ use crate::report::csv_out::{self, num};
 use crate::report::write_atomic;
 use crate::scenario::{self, Scenario};
 use crate::sweep::execute;
-use crate::sweep::grid;
 use crate::sweep::plan::Plan;
 use crate::sweep::progress::count;
+use crate::sweep::sample::road_seed;
 use crate::sweep::shard::{Shard, ShardSource};
 use crate::sweep::SweepError;
 
@@ -486,19 +486,16 @@ fn trace_run(
                     .collect();
                 eprintln!("rollsweep: cell {c} ({}), sample {sample}", axes.join(", "));
             }
-            let road = run.road.map(|spec| {
-                generate(
-                    &spec,
-                    grid::road_seed(scn.seed, c as usize, sample as usize),
-                )
-            });
+            let road = run
+                .road
+                .map(|spec| generate(&spec, road_seed(scn.seed, c as usize, sample as usize)));
             return (run.params, road);
         }
     }
     let road = scn
         .road
         .as_ref()
-        .map(|spec| generate(spec, grid::road_seed(scn.seed, usize::MAX, sample as usize)));
+        .map(|spec| generate(spec, road_seed(scn.seed, usize::MAX, sample as usize)));
     (scn.params_for(speed, swa), road)
 }
 

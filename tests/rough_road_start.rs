@@ -15,8 +15,8 @@ use rollsweep::model::run::trace;
 use rollsweep::model::settle::settle_on_road;
 use rollsweep::model::step::{initial_state, initial_state_on_road, step};
 use rollsweep::scenario;
-use rollsweep::sweep::grid::road_seed;
 use rollsweep::sweep::plan::Plan;
+use rollsweep::sweep::sample::road_seed;
 
 /// Run (cell, sample) of the heavy-duty study: its parameters and road.
 fn study_run(cell: u64, sample: u64) -> (Params<f64>, RoadProfile) {

@@ -21,8 +21,8 @@ use rollsweep::model::road::{generate, RoadProfile};
 use rollsweep::model::run::{run_one, Outcome};
 use rollsweep::model::state::phase;
 use rollsweep::scenario;
-use rollsweep::sweep::grid::road_seed;
 use rollsweep::sweep::plan::Plan;
+use rollsweep::sweep::sample::road_seed;
 use rollsweep::sweep::stats::cell_stats;
 
 /// Cells of the 9 m/s row of `heavy_duty_ramp.toml` (6 speeds × 20 angles, 180–750° by 30°):

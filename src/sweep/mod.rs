@@ -10,7 +10,6 @@ pub mod assemble;
 pub mod dist;
 pub mod error;
 pub mod execute;
-pub mod grid;
 pub mod interrupt;
 pub mod journal;
 pub mod merge;

@@ -18,7 +18,7 @@ use crate::model::run::step_count;
 use crate::scenario::param_path::{check_run_params, RunExtras};
 use crate::scenario::sweep_spec::MAX_SAMPLES;
 use crate::scenario::Scenario;
-use crate::sweep::grid::road_seed;
+use crate::sweep::sample::road_seed;
 use crate::sweep::sample::{fnv1a64, run_key, uniform};
 
 /// Above this many cells, [`Plan::validate_extremes`] checks only the cells at the ends of the

@@ -6,7 +6,7 @@
 //! and `counter_u64` the SplitMix64 output at a counter ([`crate::model::road`]):
 //!
 //! * road realization of run (cell c, sample s): `road_seed = hash_u64(hash_u64(master, ROAD, c),
-//!   ROAD, s)` with `ROAD = 0x524f4144` ([`crate::sweep::grid::road_seed`]); the road's spectral
+//!   ROAD, s)` with `ROAD = 0x524f4144` ([`road_seed`]); the road's spectral
 //!   lines then draw from `hash_u64(road_seed, ROAD, track)` at counters `2k, 2k+1`;
 //! * run key: `run_key = hash_u64(hash_u64(master, SAMP, c), SAMP, s)` with `SAMP = 0x53414d50`;
 //! * parameter with canonical path `P`: `u = (counter_u64(hash_u64(run_key, PARAM, fnv1a64(P)), 0)
@@ -16,7 +16,7 @@
 //! The purpose is the FNV-1a 64 hash of the parameter's path, not its position in the file, so
 //! adding, removing or reordering other sampled parameters leaves a parameter's draws unchanged.
 
-use crate::model::road::{counter_u64, hash_u64};
+use crate::model::road::{counter_u64, hash_u64, ROAD_STREAM};
 use crate::sweep::dist::Dist;
 
 /// Stream id of run keys (`"SAMP"`).
@@ -38,6 +38,16 @@ pub fn fnv1a64(text: &str) -> u64 {
 #[inline]
 pub fn run_key(master: u64, cell: u64, sample: u64) -> u64 {
     hash_u64(hash_u64(master, SAMPLE_STREAM, cell), SAMPLE_STREAM, sample)
+}
+
+/// Seed of the road realization of run (cell, sample); the same stream number as the road's
+/// spectral lines (`ROAD_STREAM`), applied twice.
+pub fn road_seed(master: u64, cell: usize, sample: usize) -> u64 {
+    hash_u64(
+        hash_u64(master, ROAD_STREAM, cell as u64),
+        ROAD_STREAM,
+        sample as u64,
+    )
 }
 
 /// The uniform in (0, 1) of `purpose` in the run with key `run_key`.
