@@ -11,6 +11,7 @@ pub mod bench;
 pub mod cli;
 pub mod fsio;
 pub mod model;
+pub mod num;
 pub mod rating;
 pub mod report;
 pub mod rsm;

@@ -8,7 +8,8 @@
 
 mod sweep_support;
 
-use rollsweep::sweep::dist::{std_truncated_moments, Dist};
+use rollsweep::num::dist::Dist;
+use rollsweep::num::normal::std_truncated_moments;
 use rollsweep::sweep::sample::draw;
 use sweep_support::*;
 

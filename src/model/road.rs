@@ -23,7 +23,7 @@
 //! measured road) or of fixed modulus with a random phase ([`Amplitudes::Deterministic`]: the
 //! periodogram equals `Gd(n_k)` exactly in every realization).
 //!
-//! # Random numbers (see [`counter_u64`])
+//! # Random numbers (see [`crate::num::rng`])
 //! Every random number is a pure function of `(key, counter)` — SplitMix64 evaluated at position
 //! `counter` of the stream seeded with `key` — so the road for a seed is the same for any thread
 //! count, any order of generation and on any machine, and does not depend on `rand`'s versioned
@@ -38,6 +38,8 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::model::Real;
+use crate::num::rng::{counter_uniform, hash_u64};
+use crate::num::special::bessel_k1;
 
 /// ISO 8608 reference spatial frequency `n0` (cycles/m).
 pub const N0_CYCLES_PER_M: f64 = 0.1;
@@ -51,7 +53,7 @@ pub const DEFAULT_N_MAX: f64 = 2.83;
 pub const MIN_POINTS: usize = 4;
 /// Most grid points a generated road may have (2²⁴: 128 MiB per f64 track).
 pub const MAX_POINTS: usize = 1 << 24;
-/// The stream number of road coefficients in [`hash_u64`] (`"ROAD"` in ASCII); track 0 is the left
+/// The stream number of road coefficients in [`hash_u64`](crate::num::rng::hash_u64) (`"ROAD"` in ASCII); track 0 is the left
 /// track, 1 the right (or, for coherent tracks, the independent part of the right).
 pub const ROAD_STREAM: u64 = 0x524F_4144;
 
@@ -405,92 +407,6 @@ pub fn isotropic_coherence(n: f64, track_width_m: f64) -> f64 {
     }
 }
 
-/// Modified Bessel function of the second kind, order 1, for `x > 0` (Abramowitz & Stegun 9.8.3,
-/// 9.8.7, 9.8.8; relative error below 1e-7).
-fn bessel_k1(x: f64) -> f64 {
-    if x <= 2.0 {
-        let t = x / 3.75;
-        let t2 = t * t;
-        let i1 = x
-            * (0.5
-                + t2 * (0.878_905_94
-                    + t2 * (0.514_988_69
-                        + t2 * (0.150_849_34
-                            + t2 * (0.026_587_33 + t2 * (0.003_015_32 + t2 * 0.000_324_11))))));
-        let y = x * x / 4.0;
-        (x / 2.0).ln() * i1
-            + (1.0
-                + y * (0.154_431_44
-                    + y * (-0.672_785_79
-                        + y * (-0.181_568_97
-                            + y * (-0.019_194_02 + y * (-0.001_104_04 + y * (-0.000_046_86)))))))
-                / x
-    } else {
-        let y = 2.0 / x;
-        (-x).exp() / x.sqrt()
-            * (1.253_314_14
-                + y * (0.234_986_19
-                    + y * (-0.036_556_20
-                        + y * (0.015_042_68
-                            + y * (-0.007_803_53 + y * (0.003_256_14 + y * (-0.000_682_45)))))))
-    }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Counter-based random numbers
-// ---------------------------------------------------------------------------------------------
-
-const GOLDEN_GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
-
-/// SplitMix64's output function (Steele, Lea & Flood 2014; Stafford's "Mix13"): a bijection on u64.
-#[inline]
-fn mix64(mut z: u64) -> u64 {
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// The `counter`-th output (from 0) of SplitMix64 seeded with `mix64(key)`:
-/// `mix64(mix64(key) + (counter + 1)·γ)`, `γ = 0x9E3779B97F4A7C15`, all wrapping. For a fixed key,
-/// distinct counters give distinct outputs; `counter_u64(0, 0)` is SplitMix64's first output from
-/// seed 0, `0xE220A8397B1DCDAF`. Pure integer arithmetic: identical on every platform.
-#[inline]
-pub fn counter_u64(key: u64, counter: u64) -> u64 {
-    mix64(mix64(key).wrapping_add(counter.wrapping_add(1).wrapping_mul(GOLDEN_GAMMA)))
-}
-
-/// A key derived from `(seed, stream, index)`: `counter_u64(counter_u64(seed, stream), index)`.
-/// Use it to give every independent consumer its own key, e.g. `(master seed, cell, sample)` or
-/// `(realization seed, ROAD_STREAM, track)`.
-#[inline]
-pub fn hash_u64(seed: u64, stream: u64, index: u64) -> u64 {
-    counter_u64(counter_u64(seed, stream), index)
-}
-
-/// A uniform number in `[0, 1)` on the 2⁻⁵³ grid: the top 53 bits of `counter_u64(key, counter)`.
-#[inline]
-pub fn counter_uniform(key: u64, counter: u64) -> f64 {
-    (counter_u64(key, counter) >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-}
-
-/// Two independent standard normals by Box–Muller from uniforms `u1 = counter_uniform(key, 2c)`
-/// and `u2 = counter_uniform(key, 2c + 1)`, `c = counter`:
-/// `r = sqrt(−2·ln(1 − u1))`, returns `(r·cos 2πu2, r·sin 2πu2)`.
-#[inline]
-pub fn counter_normal_pair(key: u64, counter: u64) -> (f64, f64) {
-    let u1 = counter_uniform(key, counter.wrapping_mul(2));
-    let u2 = counter_uniform(key, counter.wrapping_mul(2).wrapping_add(1));
-    let r = (-2.0 * (1.0 - u1).ln()).sqrt();
-    let (s, c) = (2.0 * std::f64::consts::PI * u2).sin_cos();
-    (r * c, r * s)
-}
-
-/// A standard normal: the first of [`counter_normal_pair`]`(key, counter)`.
-#[inline]
-pub fn counter_normal(key: u64, counter: u64) -> f64 {
-    counter_normal_pair(key, counter).0
-}
-
 // ---------------------------------------------------------------------------------------------
 // Generation
 // ---------------------------------------------------------------------------------------------
@@ -829,6 +745,7 @@ pub fn estimate_gd_n0(z: &[f64], dx: f64, waviness: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::num::rng::counter_normal;
 
     fn periodogram(z: &[f64], length: f64) -> Vec<f64> {
         // One-sided periodogram of the whole periodic record: 2L·|c_k|², c_k = Z_k/N.
@@ -906,70 +823,7 @@ mod tests {
     }
 
     #[test]
-    fn splitmix_matches_reference_and_is_a_pure_function() {
-        // Reference SplitMix64 (Vigna's splitmix64.c) from state 0: first two outputs.
-        assert_eq!(counter_u64(0, 0), 0xE220_A839_7B1D_CDAF);
-        assert_eq!(counter_u64(0, 1), 0x6E78_9E6A_A1B9_65F4);
-        assert_eq!(hash_u64(7, 3, 11), counter_u64(counter_u64(7, 3), 11));
-        assert_ne!(hash_u64(1, 2, 3), hash_u64(1, 3, 2));
-        assert_ne!(hash_u64(0, 0, 0), hash_u64(0, 0, 1));
-        let mut seen = std::collections::HashSet::new();
-        for c in 0..10_000 {
-            assert!(seen.insert(counter_u64(42, c)));
-        }
-    }
-
-    #[test]
-    fn counter_uniform_and_normal_have_the_right_moments() {
-        let key = hash_u64(2024, 1, 0);
-        let n = 200_000u64;
-        let (mut s1, mut s2) = (0.0, 0.0);
-        for c in 0..n {
-            let u = counter_uniform(key, c);
-            assert!((0.0..1.0).contains(&u));
-            s1 += u;
-            s2 += u * u;
-        }
-        let mean = s1 / n as f64;
-        let var = s2 / n as f64 - mean * mean;
-        assert!((mean - 0.5).abs() < 0.005, "{mean}");
-        assert!((var - 1.0 / 12.0).abs() < 0.002, "{var}");
-
-        let (mut m1, mut m2, mut m4, mut cross) = (0.0, 0.0, 0.0, 0.0);
-        let pairs = 100_000u64;
-        for c in 0..pairs {
-            let (a, b) = counter_normal_pair(key, c);
-            assert_eq!(a, counter_normal(key, c));
-            for g in [a, b] {
-                m1 += g;
-                m2 += g * g;
-                m4 += g.powi(4);
-            }
-            cross += a * b;
-        }
-        let k = 2.0 * pairs as f64;
-        assert!((m1 / k).abs() < 0.01);
-        assert!((m2 / k - 1.0).abs() < 0.02);
-        assert!((m4 / k - 3.0).abs() < 0.1);
-        assert!((cross / pairs as f64).abs() < 0.02);
-    }
-
-    #[test]
-    fn bessel_k1_matches_tabulated_values() {
-        // Abramowitz & Stegun table 9.8 / DLMF values of K1.
-        for (x, k1) in [
-            (0.1, 9.853_844_780_870_606),
-            (0.5, 1.656_441_120_003_301),
-            (1.0, 0.601_907_230_197_235),
-            (2.0, 0.139_865_881_816_522),
-            (5.0, 0.004_044_613_445_452),
-        ] {
-            let got = bessel_k1(x);
-            assert!(((got - k1) / k1).abs() < 2e-7, "K1({x}) = {got}, want {k1}");
-        }
-        // Continuous across the switch at x = 2.
-        let (a, b) = (bessel_k1(2.0 - 1e-12), bessel_k1(2.0 + 1e-12));
-        assert!(((a - b) / a).abs() < 1e-6);
+    fn isotropic_coherence_is_one_for_long_waves_and_vanishes_for_short() {
         assert_eq!(isotropic_coherence(0.0, 1.8), 1.0);
         assert!(isotropic_coherence(1e-6, 1.8) > 0.9999);
         assert!(isotropic_coherence(3.0, 1.8) < 1e-6);

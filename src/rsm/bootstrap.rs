@@ -14,29 +14,7 @@ use serde::Serialize;
 
 use super::design::Polynomial;
 use super::threshold::{as_extended, curve, safe_x1, Region};
-
-/// SplitMix64: a small, fast, reproducible 64-bit generator.
-#[derive(Clone, Debug)]
-pub struct SplitMix64(u64);
-
-impl SplitMix64 {
-    pub fn new(seed: u64) -> Self {
-        SplitMix64(seed)
-    }
-
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `0..n` (Lemire's multiply-shift; bias < n/2⁶⁴).
-    pub fn below(&mut self, n: usize) -> usize {
-        ((self.next_u64() as u128 * n as u128) >> 64) as usize
-    }
-}
+use crate::num::rng::SplitMix64;
 
 /// The 95 % band of a threshold curve and of the safe x1.
 #[derive(Clone, Debug, Serialize)]
@@ -148,19 +126,6 @@ pub fn threshold_band(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn splitmix_is_reproducible_and_uniform_enough() {
-        let mut a = SplitMix64::new(7);
-        let mut b = SplitMix64::new(7);
-        let mut counts = [0usize; 10];
-        for _ in 0..10_000 {
-            let x = a.below(10);
-            assert_eq!(x, b.below(10));
-            counts[x] += 1;
-        }
-        assert!(counts.iter().all(|c| (900..1100).contains(c)), "{counts:?}");
-    }
 
     #[test]
     fn percentiles_follow_type_7() {

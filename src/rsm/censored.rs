@@ -24,10 +24,11 @@ use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use super::design::{Coding, Polynomial, Terms};
-use super::dist::{gamma_q_fraction, normal_two_sided};
 use super::error::RsmError;
 use super::lsq;
-use crate::sweep::dist::{normal_cdf, normal_pdf, normal_sf};
+use crate::num::normal::{normal_cdf, normal_pdf, normal_sf};
+use crate::num::special::gamma_q_fraction;
+use crate::num::tails::normal_two_sided;
 
 /// Newton iterations allowed.
 pub const MAX_ITER: usize = 200;

@@ -22,9 +22,9 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 
 use super::design::{Coding, Polynomial, Terms};
-use super::dist::{chi2_upper, normal_two_sided};
 use super::error::RsmError;
 use super::lsq;
+use crate::num::tails::{chi2_upper, normal_two_sided};
 
 /// Iterations allowed to the unpenalized fit before separation is declared.
 pub const MAX_ITER_PLAIN: usize = 50;

@@ -10,8 +10,8 @@
 //! verdict checked against the runs) →
 //! `logistic`, `bootstrap` → `analysis` (all of it) → `text` (the printed report), `figures`
 //! (plot inputs, with `contour` lines) and `command` (`rollsweep fit`: rsm.json, threshold.csv,
-//! plots, report.html). `summary` reads the scenario echo of summary.json; `dist` holds the
-//! t, F, normal and χ² tails; `error` says why a fit cannot be made.
+//! plots, report.html). `summary` reads the scenario echo of summary.json; `error` says why a fit
+//! cannot be made. The t, F, normal and χ² tails are in [`crate::num::tails`].
 
 // `!(a > b)` is meant: it is true for NaN, which must fail the check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -23,7 +23,6 @@ pub mod censored;
 pub mod command;
 pub mod contour;
 pub mod design;
-pub mod dist;
 pub mod error;
 pub mod figures;
 pub mod logistic;

@@ -18,9 +18,9 @@ use nalgebra::DVector;
 use serde::Serialize;
 
 use super::design::{Coding, Polynomial, Terms};
-use super::dist::{f_upper, t_two_sided};
 use super::error::RsmError;
 use super::lsq::{self, LeastSquares};
+use crate::num::tails::{f_upper, t_two_sided};
 
 /// One coefficient row.
 #[derive(Clone, Debug, Serialize)]

@@ -2,18 +2,19 @@
 //! (`[sampling]`, `[[sampling.param]]`), checked into [`SweepAxis`] and [`SampledParam`] lists.
 //!
 //! Besides the field rules, every distribution's support (a closed interval: normals are cut at
-//! ±6 sd, see [`crate::sweep::dist`]) and every axis value must satisfy the varied parameter's own
+//! ±6 sd, see [`crate::num::dist`]) and every axis value must satisfy the varied parameter's own
 //! rule for every word it sets (e.g. a scale factor on `body.sprung_mass_kg` must keep the mass
 //! positive over the whole support); the cross-field rules a combination of values can break are
 //! checked per run by [`crate::scenario::param_path::check_run_params`] before a sweep starts.
 
+use crate::num::dist::{Dist, MIN_TRUNCATED_MASS, NORMAL_CUT_SD};
+use crate::num::normal::normal_interval_mass;
 use crate::scenario::check::{Ck, Rule};
 use crate::scenario::file::{
     DistKind, GridAxis, GridAxisFile, SampledParamFile, SamplingFile, ScenarioFile, ValueMode,
 };
 use crate::scenario::param_path::{resolve, Context, ParamTarget};
 use crate::scenario::validate::axis;
-use crate::sweep::dist::{normal_interval_mass, Dist, MIN_TRUNCATED_MASS, NORMAL_CUT_SD};
 
 /// Most runs per cell (the per-cell buffer of max |LTR| values for `ltr_p95` is 8 bytes a run).
 pub const MAX_SAMPLES: u64 = 10_000_000;

@@ -7,7 +7,6 @@
 //! [`stats::CellAcc`]) and [`summary`]; [`merge`] joins shard outputs the same way.
 
 pub mod assemble;
-pub mod dist;
 pub mod error;
 pub mod execute;
 pub mod interrupt;

@@ -287,7 +287,7 @@ impl<'a> Plan<'a> {
     /// in the cells at the ends of every grid axis. What `check` adds to [`Plan::validate`] when a
     /// sweep is too large to check run by run.
     pub fn validate_extremes(&self) -> Result<(), String> {
-        use crate::sweep::dist::Dist;
+        use crate::num::dist::Dist;
         let bounded: Vec<Option<(f64, f64)>> = self
             .scn
             .sampled

@@ -3,7 +3,7 @@
 //! generator, so a run is the same vehicle on any backend, thread count, chunking or shard.
 //!
 //! The scheme, with `hash_u64(seed, stream, index) = counter_u64(counter_u64(seed, stream), index)`
-//! and `counter_u64` the SplitMix64 output at a counter ([`crate::model::road`]):
+//! and `counter_u64` the SplitMix64 output at a counter ([`crate::num::rng`]):
 //!
 //! * road realization of run (cell c, sample s): `road_seed = hash_u64(hash_u64(master, ROAD, c),
 //!   ROAD, s)` with `ROAD = 0x524f4144` ([`road_seed`]); the road's spectral
@@ -11,13 +11,14 @@
 //! * run key: `run_key = hash_u64(hash_u64(master, SAMP, c), SAMP, s)` with `SAMP = 0x53414d50`;
 //! * parameter with canonical path `P`: `u = (counter_u64(hash_u64(run_key, PARAM, fnv1a64(P)), 0)
 //!   >> 11) + ½) · 2⁻⁵³`, a uniform in (0, 1) (never 0 or 1), with `PARAM = 0x5041524d`; the value
-//!   is the distribution's inverse CDF at `u` ([`crate::sweep::dist::Dist::sample`]).
+//!   is the distribution's inverse CDF at `u` ([`crate::num::dist::Dist::sample`]).
 //!
 //! The purpose is the FNV-1a 64 hash of the parameter's path, not its position in the file, so
 //! adding, removing or reordering other sampled parameters leaves a parameter's draws unchanged.
 
-use crate::model::road::{counter_u64, hash_u64, ROAD_STREAM};
-use crate::sweep::dist::Dist;
+use crate::model::road::ROAD_STREAM;
+use crate::num::dist::Dist;
+use crate::num::rng::{counter_u64, hash_u64};
 
 /// Stream id of run keys (`"SAMP"`).
 pub const SAMPLE_STREAM: u64 = 0x5341_4d50;

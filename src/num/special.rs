@@ -1,9 +1,12 @@
-//! The distribution functions behind the p-values: Student's t, Fisher's F, the normal and χ².
+//! Special functions: `ln Γ` by Lanczos' approximation (g = 7, 9 terms; relative error ~1e-15),
+//! the regularized incomplete beta `I_x(a, b)` (continued fraction, modified Lentz — Press et al.,
+//! *Numerical Recipes* 3rd ed. §6.4), the regularized incomplete gamma `P(a, x)`, `Q(a, x)`
+//! (series and continued fraction, §6.2), erfc through `Q(1/2, x²)`, and the modified Bessel
+//! function `K₁` (Abramowitz & Stegun 9.8).
 //!
-//! All go through two special functions: the regularized incomplete beta `I_x(a, b)` (continued
-//! fraction, modified Lentz — Press et al., *Numerical Recipes* 3rd ed. §6.4) and the regularized
-//! incomplete gamma `P(a, x)`, `Q(a, x)` (series and continued fraction, §6.2), with `ln Γ` by
-//! Lanczos' approximation (g = 7, 9 terms; relative error ~1e-15).
+//! These are ours, not `statrs`'s: the sampled parameters and the p-values in `rsm.json` are
+//! written to the last bit, and `statrs` differs from these in the last bits (see
+//! `tests/num_vs_statrs.rs`), which would change output bytes.
 
 use std::f64::consts::PI;
 
@@ -127,8 +130,7 @@ pub fn gamma_q(a: f64, x: f64) -> f64 {
 }
 
 /// The continued fraction of `Q(a, x) = e^{−x} x^a / Γ(a) · h` (modified Lentz, Numerical Recipes
-/// §6.2), for x > a + 1 where it converges fast: returns `h`. Shared with the normal CDF of the
-/// sampling code (`sweep::dist`, a = 1/2).
+/// §6.2), for x > a + 1 where it converges fast: returns `h`.
 pub fn gamma_q_fraction(a: f64, x: f64) -> f64 {
     const TINY: f64 = 1e-300;
     let mut b = x + 1.0 - a;
@@ -156,55 +158,59 @@ pub fn gamma_q_fraction(a: f64, x: f64) -> f64 {
     h
 }
 
-/// Two-sided p-value of Student's t with `df` degrees of freedom: `P(|T| > |t|)`.
-pub fn t_two_sided(t: f64, df: f64) -> f64 {
-    if t.is_nan() || df <= 0.0 {
-        return f64::NAN;
-    }
-    if t.is_infinite() {
-        return 0.0;
-    }
-    beta_reg(0.5 * df, 0.5, df / (df + t * t))
-}
-
-/// Cumulative distribution of Student's t.
-pub fn t_cdf(t: f64, df: f64) -> f64 {
-    let p = 0.5 * t_two_sided(t, df);
-    if t >= 0.0 {
-        1.0 - p
+/// erfc(x) for x ≥ 0 as the regularized upper incomplete gamma Q(1/2, x²).
+pub fn erfc_nonneg(x: f64) -> f64 {
+    let z = x * x;
+    if z < 1.5 {
+        // P(1/2, z) by its series: e^{-z} √z / Γ(1/2) · Σ z^n / (a (a+1) … (a+n)), a = 1/2.
+        let mut ap = 0.5;
+        let mut del = 1.0 / ap;
+        let mut sum = del;
+        for _ in 0..200 {
+            ap += 1.0;
+            del *= z / ap;
+            sum += del;
+            if del.abs() < sum.abs() * 1e-17 {
+                break;
+            }
+        }
+        1.0 - sum * (-z).exp() * x / PI.sqrt()
     } else {
-        p
+        // Q(1/2, z) by Lentz's continued fraction.
+        let h = gamma_q_fraction(0.5, z);
+        (-z).exp() * x / PI.sqrt() * h
     }
 }
 
-/// Upper tail of Fisher's F with `(d1, d2)` degrees of freedom: `P(F > f)`.
-pub fn f_upper(f: f64, d1: f64, d2: f64) -> f64 {
-    if f.is_nan() || d1 <= 0.0 || d2 <= 0.0 {
-        return f64::NAN;
+/// Modified Bessel function of the second kind, order 1, for `x > 0` (Abramowitz & Stegun 9.8.3,
+/// 9.8.7, 9.8.8; relative error below 1e-7).
+pub fn bessel_k1(x: f64) -> f64 {
+    if x <= 2.0 {
+        let t = x / 3.75;
+        let t2 = t * t;
+        let i1 = x
+            * (0.5
+                + t2 * (0.878_905_94
+                    + t2 * (0.514_988_69
+                        + t2 * (0.150_849_34
+                            + t2 * (0.026_587_33 + t2 * (0.003_015_32 + t2 * 0.000_324_11))))));
+        let y = x * x / 4.0;
+        (x / 2.0).ln() * i1
+            + (1.0
+                + y * (0.154_431_44
+                    + y * (-0.672_785_79
+                        + y * (-0.181_568_97
+                            + y * (-0.019_194_02 + y * (-0.001_104_04 + y * (-0.000_046_86)))))))
+                / x
+    } else {
+        let y = 2.0 / x;
+        (-x).exp() / x.sqrt()
+            * (1.253_314_14
+                + y * (0.234_986_19
+                    + y * (-0.036_556_20
+                        + y * (0.015_042_68
+                            + y * (-0.007_803_53 + y * (0.003_256_14 + y * (-0.000_682_45)))))))
     }
-    if f <= 0.0 {
-        return 1.0;
-    }
-    if f.is_infinite() {
-        return 0.0;
-    }
-    beta_reg(0.5 * d2, 0.5 * d1, d2 / (d2 + d1 * f))
-}
-
-/// Two-sided p-value of a standard normal z: `P(|Z| > |z|) = erfc(|z|/√2) = Q(1/2, z²/2)`.
-pub fn normal_two_sided(z: f64) -> f64 {
-    if z.is_nan() {
-        return f64::NAN;
-    }
-    gamma_q(0.5, 0.5 * z * z)
-}
-
-/// Upper tail of χ² with `k` degrees of freedom.
-pub fn chi2_upper(x: f64, k: f64) -> f64 {
-    if x.is_nan() || k <= 0.0 {
-        return f64::NAN;
-    }
-    gamma_q(0.5 * k, 0.5 * x)
 }
 
 #[cfg(test)]
@@ -223,49 +229,27 @@ mod tests {
         close(ln_gamma(101.0), 363.739_375_555_563_5, 1e-14);
     }
 
-    /// Table values (R: `qt(0.975, 10)`, `qf(0.95, 3, 10)`, `qnorm(0.975)`, `qchisq(0.95, 1)`),
-    /// quoted to about 10 digits.
     #[test]
-    fn tail_probabilities_match_tables() {
-        close(t_two_sided(2.228_138_852, 10.0), 0.05, 1e-8);
-        close(f_upper(3.708_264_819, 3.0, 10.0), 0.05, 1e-8);
-        close(normal_two_sided(1.959_963_985), 0.05, 1e-8);
-        close(chi2_upper(3.841_458_821, 1.0), 0.05, 1e-8);
-        close(t_two_sided(1.959_963_985, 1e7), 0.05, 1e-6);
-    }
-
-    /// Closed forms: t₁ is Cauchy, t₂ has P(|T| > t) = 1 − t/√(2 + t²), F(2, d) has
-    /// P(F > f) = (1 + 2f/d)^(−d/2), F(d, 2) has 1 − (d f/(2 + d f))^(d/2), χ²₂ is exponential,
-    /// P(|Z| > √2) = erfc(1).
-    #[test]
-    fn tail_probabilities_match_closed_forms() {
-        for t in [0.1, 0.7, 1.0, 3.0, 25.0] {
-            close(t_two_sided(t, 1.0), 1.0 - 2.0 / PI * f64::atan(t), 1e-12);
-            close(t_two_sided(t, 2.0), 1.0 - t / (2.0 + t * t).sqrt(), 1e-12);
-        }
-        close(t_cdf(-1.0, 1.0), 0.25, 1e-12);
-        for f in [0.2, 1.0, 4.5, 30.0] {
-            for d in [3.0, 7.0, 40.0] {
-                close(
-                    f_upper(f, 2.0, d),
-                    (1.0 + 2.0 * f / d).powf(-0.5 * d),
-                    1e-11,
-                );
-                close(
-                    f_upper(f, d, 2.0),
-                    1.0 - (d * f / (2.0 + d * f)).powf(0.5 * d),
-                    1e-10,
-                );
-            }
-        }
-        close(
-            normal_two_sided(2f64.sqrt()),
-            0.157_299_207_050_285_13,
-            1e-13,
-        );
-        close(normal_two_sided(6.0), 1.973_175_290_075_74e-9, 1e-9);
-        close(chi2_upper(2.0, 2.0), (-1.0f64).exp(), 1e-13);
+    fn incomplete_gamma_and_beta_match_closed_forms() {
         close(gamma_p(1.0, 2.0), 1.0 - (-2.0f64).exp(), 1e-13);
         close(beta_reg(2.0, 3.0, 0.4), 0.5248, 1e-12);
+    }
+
+    #[test]
+    fn bessel_k1_matches_tabulated_values() {
+        // Abramowitz & Stegun table 9.8 / DLMF values of K1.
+        for (x, k1) in [
+            (0.1, 9.853_844_780_870_606),
+            (0.5, 1.656_441_120_003_301),
+            (1.0, 0.601_907_230_197_235),
+            (2.0, 0.139_865_881_816_522),
+            (5.0, 0.004_044_613_445_452),
+        ] {
+            let got = bessel_k1(x);
+            assert!(((got - k1) / k1).abs() < 2e-7, "K1({x}) = {got}, want {k1}");
+        }
+        // Continuous across the switch at x = 2.
+        let (a, b) = (bessel_k1(2.0 - 1e-12), bessel_k1(2.0 + 1e-12));
+        assert!(((a - b) / a).abs() < 1e-6);
     }
 }
