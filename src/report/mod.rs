@@ -1,9 +1,12 @@
-//! Outputs: CSV and JSON writers. Every file is written to a temporary name in its folder and
+//! Outputs: CSV and JSON writers, the plots, the printed fit report (`fit_text`) and the plot inputs
+//! of a fit (`fit_figures`). Every file is written to a temporary name in its folder and
 //! renamed into place only when complete, so an interrupted or failed command leaves no partial file.
 //! Only an absent path or a regular file is ever replaced ([`crate::fsio::not_replaceable`]): a
 //! device node, FIFO, link or folder at the target is refused, at creation and again at the rename.
 
 pub mod csv_out;
+pub mod fit_figures;
+pub mod fit_text;
 pub mod html;
 pub mod plot;
 

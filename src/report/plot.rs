@@ -564,7 +564,7 @@ pub fn contour_plot(c: &ContourPlot) -> Result<String, PlotError> {
                 .max_by_key(|p| p.len());
             if let Some(p) = longest.filter(|p| p.len() >= 4) {
                 let mid = p[p.len() / 2];
-                let text = crate::rsm::text::short(*level);
+                let text = super::fit_text::short(*level);
                 chart.draw_series(std::iter::once(
                     EmptyElement::at(mid)
                         + Rectangle::new(

@@ -26,17 +26,17 @@ use serde_json::{json, Value};
 
 use crate::cli::CliError;
 use crate::report::csv_out::num;
+use crate::report::fit_figures as figures;
+use crate::report::fit_text::{self as text, g};
 use crate::report::html::{self, Figure, Page};
 use crate::report::plot;
 use crate::report::write_atomic;
 
 use super::analysis::{analyse, Analysis, Method, SafeAt, Settings, Verdicts};
 use super::error::RsmError;
-use super::figures;
 use super::root::Crossing;
 use super::runs::{cells_from_file, cells_from_runs, select, Table};
 use super::summary::{self, SweepSummary};
-use super::text::{self, g};
 use super::verdict::LineCheck;
 
 /// Options of `rollsweep fit`.

@@ -1,5 +1,5 @@
-//! Response surface and threshold analysis of a sweep (SPEC §5; Dong et al. 2018, "Rollover
-//! threshold" section): a least-squares polynomial surface of a response (max |LTR| by default)
+//! Response surface and threshold analysis of a sweep (Dong et al. 2018, "Rollover threshold"
+//! section), as mathematics on the runs: nothing here prints or draws: a least-squares polynomial surface of a response (max |LTR| by default)
 //! over the two swept factors in coded variables, with the statistics of R's `rsm`, the threshold
 //! curve `response = level` and the safe speed solved on the surface, a logistic surface of the
 //! rollover probability fitted to the individual runs, and a bootstrap band.
@@ -8,9 +8,9 @@
 //! `stats` (coefficients, R², PRESS, ANOVA, lack of fit), `censored` (the Tobit surface with the
 //! saturated runs as right-censored) → `canonical`, `threshold` (`root`), `verdict` (every
 //! verdict checked against the runs) →
-//! `logistic`, `bootstrap` → `analysis` (all of it) → `text` (the printed report), `figures`
-//! (plot inputs, with `contour` lines) and `command` (`rollsweep fit`: rsm.json, threshold.csv,
-//! plots, report.html). `summary` reads the scenario echo of summary.json; `error` says why a fit
+//! `logistic`, `bootstrap` → `analysis` (all of it, with `contour` lines). The printed report and
+//! the plot inputs are [`crate::report::fit_text`] and [`crate::report::fit_figures`]; `command`
+//! is `rollsweep fit` (rsm.json, threshold.csv, plots, report.html). `summary` reads the scenario echo of summary.json; `error` says why a fit
 //! cannot be made. The t, F, normal and χ² tails are in [`crate::num::tails`].
 
 // `!(a > b)` is meant: it is true for NaN, which must fail the check.
@@ -24,14 +24,12 @@ pub mod command;
 pub mod contour;
 pub mod design;
 pub mod error;
-pub mod figures;
 pub mod logistic;
 pub mod lsq;
 pub mod root;
 pub mod runs;
 pub mod stats;
 pub mod summary;
-pub mod text;
 pub mod threshold;
 pub mod verdict;
 

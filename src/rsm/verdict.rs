@@ -1,4 +1,4 @@
-//! Every verdict checked against the runs (SPEC §5). A surface says "safe" at a point where it is
+//! Every verdict checked against the runs. A surface says "safe" at a point where it is
 //! below the level and "at or above the level" elsewhere; a run says "at the level" when it rolled
 //! over or its response reached the level (a saturated |LTR| counts as 1), "below" otherwise.
 //! Undecided runs say neither and are not counted.
@@ -128,7 +128,7 @@ pub fn check_line(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rsm::text::verdict_text;
+    use crate::report::fit_text::verdict_text;
 
     /// Ten runs at 10 m/s from 300° to 750°; those from 600° on rolled (LTR 1).
     fn line() -> Selection {

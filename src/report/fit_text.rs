@@ -4,11 +4,11 @@
 
 use std::fmt::Write as _;
 
-use super::analysis::{Analysis, Method, Verdicts};
-use super::censored::CensoredFit;
-use super::root::Crossing;
-use super::stats::{AnovaRow, Coefficient};
-use super::verdict::LineCheck;
+use crate::rsm::analysis::{Analysis, Method, Verdicts};
+use crate::rsm::censored::CensoredFit;
+use crate::rsm::root::Crossing;
+use crate::rsm::stats::{AnovaRow, Coefficient};
+use crate::rsm::verdict::LineCheck;
 
 /// The unit of a column, from its name's suffix (`_mps` → m/s, `_deg` → °, …).
 pub fn unit_of(name: &str) -> &'static str {

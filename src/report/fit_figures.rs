@@ -2,13 +2,12 @@
 //! threshold curve, its band and the logistic contours; the fitted surface's contours with the
 //! design points; the residuals against fitted values.
 
-use crate::report::plot::{ContourPlot, Line, LineStyle, MapCell, ProbabilityMap, ResidualPlot};
-
-use super::analysis::{Analysis, Method};
-use super::contour::{contour_lines, sample};
-use super::runs::CellProbability;
-use super::text::{axis_label, pretty, short};
-use super::threshold::CurvePoint;
+use super::fit_text::{axis_label, pretty, short, unit_suffix};
+use super::plot::{ContourPlot, Line, LineStyle, MapCell, ProbabilityMap, ResidualPlot};
+use crate::rsm::analysis::{Analysis, Method};
+use crate::rsm::contour::{contour_lines, sample};
+use crate::rsm::runs::CellProbability;
+use crate::rsm::threshold::CurvePoint;
 
 /// Points per axis of the grid the contours are traced on.
 const CONTOUR_GRID: usize = 121;
@@ -278,10 +277,7 @@ pub fn residual_plot(a: &Analysis) -> ResidualPlot {
     ResidualPlot {
         title: format!("Residuals of the {resp} surface"),
         x_label: format!("fitted {}", axis_label(&a.selection.response)),
-        y_label: format!(
-            "residual {}",
-            super::text::unit_suffix(&a.selection.response)
-        ),
+        y_label: format!("residual {}", unit_suffix(&a.selection.response)),
         points: a
             .surface
             .ls
