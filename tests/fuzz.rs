@@ -20,7 +20,8 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use rollsweep::model::run::Outcome;
-use rollsweep::sweep::table::{runs_header, runs_row, RowLayout};
+use rollsweep::report::runs_csv::RunRecord;
+use rollsweep::sweep::table::RowLayout;
 
 /// xorshift64*: a small deterministic generator (the harness needs no crate).
 struct Rng(u64);
@@ -254,7 +255,7 @@ fn tir_corpus() -> Vec<String> {
 /// A small valid `runs.csv` (2 extra columns, 3 cells × 2 samples) and its layout.
 fn runs_csv() -> (String, RowLayout) {
     let extra = vec!["mu".to_string(), "mass".to_string()];
-    let mut s = runs_header(&extra);
+    let mut s = RunRecord::header(&extra);
     for r in 0..6u64 {
         let o = Outcome {
             ltr_max: 0.1 * r as f64 + 0.017,
@@ -275,14 +276,15 @@ fn runs_csv() -> (String, RowLayout) {
             wheel_contact_s: None,
             body_contact_s: None,
         };
-        s.push_str(&runs_row(
-            r / 2,
-            r % 2,
-            10.0 + r as f64,
-            180.0,
-            &[0.8, 1500.5],
-            &o,
-        ));
+        let record = RunRecord {
+            cell: r / 2,
+            sample: r % 2,
+            speed_mps: 10.0 + r as f64,
+            swa_deg: 180.0,
+            extra: &[0.8, 1500.5],
+            outcome: &o,
+        };
+        s.push_str(&record.row());
     }
     (
         s,

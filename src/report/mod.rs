@@ -9,6 +9,7 @@ pub mod fit_figures;
 pub mod fit_text;
 pub mod html;
 pub mod plot;
+pub mod runs_csv;
 
 use std::fs;
 use std::io::Write;

@@ -21,41 +21,7 @@ pub const MAX_SAMPLES: u64 = 10_000_000;
 /// Most cells a grid may have.
 pub const MAX_CELLS: u64 = 1_000_000_000;
 
-/// Column names of `runs.csv` and `cells.csv` an axis or sampled parameter may not take.
-pub const RESERVED_COLUMNS: &[&str] = &[
-    "cell",
-    "sample",
-    "speed_mps",
-    "swa_deg",
-    "ltr_max",
-    "roll_max_deg",
-    "ay_max_mps2",
-    "lift_off_s",
-    "rollover",
-    "rollover_s",
-    "boundary_s",
-    "phase",
-    "status",
-    "warning_lead_s",
-    "quarter_turns",
-    "non_finite_s",
-    "undecided",
-    "ttr_lead_s",
-    "ssf",
-    "tip_angle_deg",
-    "wheel_contact_s",
-    "body_contact_s",
-    "runs",
-    "rollovers",
-    "p_rollover",
-    "p_low",
-    "p_high",
-    "p_lift_off",
-    "ltr_mean",
-    "ltr_p95",
-    "roll_mean_deg",
-    "non_finite",
-];
+pub use crate::report::runs_csv::RESERVED_COLUMNS;
 
 /// A further grid axis.
 #[derive(Clone, Debug, PartialEq)]

@@ -16,6 +16,7 @@ use std::sync::atomic::AtomicU64;
 use std::time::Instant;
 
 use crate::backend::Backend;
+use crate::report::runs_csv::RunRecord;
 use crate::sweep::assemble::Assembler;
 use crate::sweep::error::{io, SweepError};
 use crate::sweep::interrupt;
@@ -24,7 +25,7 @@ use crate::sweep::plan::Plan;
 use crate::sweep::progress::{count, Progress};
 use crate::sweep::shard::Shard;
 use crate::sweep::summary::{peak_rss_bytes, Columns, ScenarioEcho, ShardEcho, Summary, Timings};
-use crate::sweep::table::{runs_header, runs_row, RowLayout};
+use crate::sweep::table::RowLayout;
 
 /// Planned vehicle-steps a CPU chunk aims at (a few seconds of work per chunk).
 pub const CHUNK_TARGET_STEPS: u64 = 2_000_000;
@@ -85,7 +86,7 @@ pub fn execute(plan: &Plan, backend: &dyn Backend, opts: &Options) -> Result<Sum
     let range = opts.shard.runs(plan.cells(), plan.samples);
     let extra = plan.value_columns();
     let axes = plan.axis_columns();
-    let header = runs_header(&extra);
+    let header = RunRecord::header(&extra);
     if opts.chunk_runs == Some(0) {
         return Err(SweepError::Input("--chunk-runs: must be at least 1".into()));
     }
@@ -197,7 +198,15 @@ pub fn execute(plan: &Plan, backend: &dyn Backend, opts: &Options) -> Result<Sum
         for ((run, o), v) in r.clone().zip(&outcomes).zip(&values) {
             let (c, s) = (run / plan.samples, run % plan.samples);
             let cv = plan.cell(c);
-            text.push_str(&runs_row(c, s, cv.speed_mps, cv.swa_deg, v, o));
+            let record = RunRecord {
+                cell: c,
+                sample: s,
+                speed_mps: cv.speed_mps,
+                swa_deg: cv.swa_deg,
+                extra: v,
+                outcome: o,
+            };
+            text.push_str(&record.row());
         }
         let steps = steps_per_run * (r.end - r.start);
         journal.write_chunk(k, &text, ChunkMeta { integrate_s, steps })?;

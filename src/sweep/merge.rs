@@ -1,4 +1,4 @@
-//! `rollsweep merge --out DIR SHARD_DIR…` (SPEC §6, §8): joins the outputs of `run --shard I/N`
+//! `rollsweep merge --out DIR SHARD_DIR…`: joins the outputs of `run --shard I/N`
 //! into the `runs.csv`, `cells.csv` and `summary.json` one `run` of the whole sweep writes.
 //!
 //! Before anything is written it checks that every folder holds a finished shard
@@ -11,12 +11,13 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use crate::report::runs_csv::RunRecord;
 use crate::sweep::assemble::Assembler;
 use crate::sweep::error::{io, SweepError};
 use crate::sweep::execute::write_summary;
 use crate::sweep::shard::Shard;
 use crate::sweep::summary::{ShardEcho, Summary, Timings};
-use crate::sweep::table::{runs_header, RowLayout};
+use crate::sweep::table::RowLayout;
 
 /// Joins the shards in `dirs` into `out`.
 pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<Summary, SweepError> {
@@ -226,7 +227,7 @@ fn join(
 ) -> Result<crate::sweep::assemble::Counts, SweepError> {
     let mut extra = reference.columns.axes.clone();
     extra.extend(reference.columns.sampled.iter().cloned());
-    let header = runs_header(&extra);
+    let header = RunRecord::header(&extra);
     let layout = RowLayout {
         n_axes: reference.columns.axes.len(),
         n_extra: extra.len(),

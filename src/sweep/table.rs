@@ -1,61 +1,22 @@
-//! The sweep's tables as text (SPEC §6): `runs.csv` rows with the further-axis and sampled
-//! columns, `cells.csv` rows, and the reading back of a `runs.csv` row that `merge` and the
-//! resume path use to recompute the cell statistics. Numbers are written in their shortest
-//! round-trip form ([`csv_out::num`]), so a row read back gives the bit-identical values.
+//! The sweep's tables as text: `cells.csv` rows, and the reading back of a `runs.csv` row (its
+//! schema is [`crate::report::runs_csv`]) that `merge` and the resume path use to recompute the
+//! cell statistics. Numbers are written in their shortest round-trip form ([`num`]), so a row read
+//! back gives the bit-identical values.
 
 use std::fmt::Write as _;
 
-use crate::model::run::Outcome;
-use crate::report::csv_out::{self, num};
+use crate::report::csv_out::num;
+use crate::report::runs_csv::{fields, outcome_index, CELL_COLUMNS, KEY_COLUMNS, OUTCOME_COLUMNS};
 use crate::sweep::stats::{CellStats, RunSummary};
-
-/// Columns of `runs.csv` after the extra ones, in order.
-pub const OUTCOME_COLUMNS: [&str; 18] = [
-    "ltr_max",
-    "roll_max_deg",
-    "ay_max_mps2",
-    "lift_off_s",
-    "rollover",
-    "rollover_s",
-    "boundary_s",
-    "phase",
-    "status",
-    "warning_lead_s",
-    "quarter_turns",
-    "non_finite_s",
-    "undecided",
-    "ttr_lead_s",
-    "ssf",
-    "tip_angle_deg",
-    "wheel_contact_s",
-    "body_contact_s",
-];
-
-/// Header of `runs.csv` with the extra columns (further axes, then sampled parameters).
-pub fn runs_header(extra: &[String]) -> String {
-    csv_out::runs_header(extra)
-}
-
-/// One `runs.csv` row.
-pub fn runs_row(
-    cell: u64,
-    sample: u64,
-    speed: f64,
-    swa: f64,
-    extra: &[f64],
-    o: &Outcome,
-) -> String {
-    csv_out::runs_row(cell as usize, sample as usize, speed, swa, extra, o)
-}
 
 /// Header of `cells.csv`: `speed_mps, swa_deg`, the further axes, then the statistics.
 pub fn cells_header(axes: &[String]) -> String {
-    let mut h = String::from("speed_mps,swa_deg");
-    for a in axes {
+    let mut h = KEY_COLUMNS[2..].join(",");
+    for name in axes.iter().map(String::as_str).chain(CELL_COLUMNS) {
         h.push(',');
-        h.push_str(a);
+        h.push_str(name);
     }
-    h.push_str(",runs,rollovers,p_rollover,p_low,p_high,p_lift_off,ltr_mean,ltr_p95,roll_mean_deg,non_finite,distinct_runs,undecided\n");
+    h.push('\n');
     h
 }
 
@@ -108,29 +69,30 @@ impl RowLayout {
 
     /// Reads one row (without its line end); `Err` says what is wrong.
     pub fn parse<'a>(&self, line: &'a str) -> Result<ParsedRow<'a>, String> {
+        const LTR_MAX: usize = outcome_index("ltr_max");
+        const ROLL_MAX: usize = outcome_index("roll_max_deg");
+        const LIFT_OFF: usize = outcome_index("lift_off_s");
+        const ROLLOVER: usize = outcome_index("rollover");
+        const STATUS: usize = outcome_index("status");
+        const NON_FINITE: usize = outcome_index("non_finite_s");
+        const UNDECIDED: usize = outcome_index("undecided");
         let want = self.fields();
-        let mut f: [&str; 4] = [""; 4];
-        let mut key_end = 0;
-        let mut outcome: [&str; 13] = [""; 13];
-        let base = 4 + self.n_extra;
-        let mut n = 0;
-        let mut pos = 0;
-        for (k, field) in line.split(',').enumerate() {
-            if k < 4 {
-                f[k] = field;
-            }
-            if k >= base && k < base + 13 {
-                outcome[k - base] = field;
-            }
-            pos += field.len() + 1;
-            if k == 3 + self.n_axes {
-                key_end = pos - 1;
-            }
-            n += 1;
-        }
+        let rec = fields(line);
+        let n = rec.len();
         if n != want {
             return Err(format!("{n} fields, expected {want}"));
         }
+        let f = |k: usize| &rec[k];
+        let base = KEY_COLUMNS.len() + self.n_extra;
+        let outcome = |name: usize| &rec[base + name];
+        // The cell's grid values as written: the fields after `cell` and `sample` up to the last
+        // further axis, commas included (the fields are the line's bytes between its commas).
+        let key_start = f(0).len() + f(1).len() + 2;
+        let key_end = key_start
+            + (2..KEY_COLUMNS.len() + self.n_axes)
+                .map(|k| f(k).len() + 1)
+                .sum::<usize>()
+            - 1;
         let int = |s: &str, what: &str| {
             s.parse::<u64>()
                 .map_err(|_| format!("{what} \"{s}\" is not a whole number"))
@@ -139,26 +101,22 @@ impl RowLayout {
             s.parse::<f64>()
                 .map_err(|_| format!("{what} \"{s}\" is not a number"))
         };
-        let cell = int(f[0], "cell")?;
-        let sample = int(f[1], "sample")?;
-        let key_start = f[0].len() + f[1].len() + 2;
+        let cell = int(f(0), "cell")?;
+        let sample = int(f(1), "sample")?;
         // Every field must read as what its column holds (a row cut inside a number would
         // otherwise read as a shorter number).
-        let mut non_finite_s = "";
-        for (k, field) in line.split(',').enumerate() {
-            let name = if k < 4 {
-                ["cell", "sample", "speed_mps", "swa_deg"][k]
+        for (k, field) in rec.iter().enumerate() {
+            let name = if k < KEY_COLUMNS.len() {
+                KEY_COLUMNS[k]
             } else if k < base {
                 "extra"
             } else {
                 OUTCOME_COLUMNS.get(k - base).copied().unwrap_or("extra")
             };
             check_field(name, field)?;
-            if name == "non_finite_s" {
-                non_finite_s = field;
-            }
         }
-        let ok = match outcome[8] {
+        let non_finite_s = outcome(NON_FINITE);
+        let ok = match outcome(STATUS) {
             "ok" => true,
             "non_finite" | "diverged" => false,
             s => {
@@ -171,15 +129,15 @@ impl RowLayout {
             return Err(format!(
                 "status {} with non_finite_s \"{non_finite_s}\": a run that is not ok has the \
                  time it stopped, an ok run none",
-                outcome[8]
+                outcome(STATUS)
             ));
         }
-        let rollover = match outcome[4] {
+        let rollover = match outcome(ROLLOVER) {
             "1" => true,
             "0" => false,
             s => return Err(format!("rollover \"{s}\" is neither 0 nor 1")),
         };
-        let undecided = match outcome[12] {
+        let undecided = match outcome(UNDECIDED) {
             "1" => true,
             "0" => false,
             s => return Err(format!("undecided \"{s}\" is neither 0 nor 1")),
@@ -192,9 +150,9 @@ impl RowLayout {
                 ok,
                 rollover,
                 undecided,
-                lift_off: !outcome[3].is_empty(),
-                ltr_max: float(outcome[0], "ltr_max")?,
-                roll_max_deg: float(outcome[1], "roll_max_deg")?,
+                lift_off: !outcome(LIFT_OFF).is_empty(),
+                ltr_max: float(outcome(LTR_MAX), "ltr_max")?,
+                roll_max_deg: float(outcome(ROLL_MAX), "roll_max_deg")?,
             },
         })
     }
@@ -225,6 +183,8 @@ fn check_field(name: &str, v: &str) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::run::Outcome;
+    use crate::report::runs_csv::RunRecord;
 
     #[test]
     fn a_row_reads_back_bit_identical() {
@@ -247,7 +207,15 @@ mod tests {
             wheel_contact_s: Some(0.25),
             body_contact_s: None,
         };
-        let row = runs_row(12, 3, 7.5, -180.0, &[0.8, 1e-7, 45400.123], &o);
+        let row = RunRecord {
+            cell: 12,
+            sample: 3,
+            speed_mps: 7.5,
+            swa_deg: -180.0,
+            extra: &[0.8, 1e-7, 45400.123],
+            outcome: &o,
+        }
+        .row();
         let layout = RowLayout {
             n_axes: 1,
             n_extra: 3,
