@@ -1,5 +1,5 @@
-//! Broken scenarios are refused with a message that names the file, the field and the reason
-//! (SPEC §6), one line per violation, every violation of the values reported.
+//! Broken scenarios are refused with a message that names the file, the field and the reason,
+//! one line per violation, every violation of the values reported.
 //!
 //! Each case edits one line of a small valid scenario (`s.toml`) or of its vehicle (`v.toml`, whose
 //! tire is `t.tir`), written into a fresh temporary folder, and asserts that some line of the error

@@ -1,5 +1,5 @@
 //! The command line as a user meets it: `run`, `trace`, `check`, `tire-curve`, `road` on the
-//! bundled scenarios, with the SPEC §6 columns, exit codes and files.
+//! bundled scenarios, with their documented columns (README *Command line*), exit codes and files.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -76,7 +76,7 @@ fn heavy_duty_trace_rolls_at_10_but_not_9_mps_with_the_test_steer() {
         let lifted = first("lifted");
         let rolled = first("rolled");
         println!("{speed} m/s: {}", stderr(&out).trim());
-        // The one-line outcome names the event for what it is (issue 11): a single tire
+        // The one-line outcome names the event for what it is: a single tire
         // unloaded, not a "lift-off" of the vehicle.
         assert!(!stderr(&out).contains("lift-off at"), "{}", stderr(&out));
         if speed == "10" {

@@ -1,4 +1,4 @@
-//! The GPU path from the command line (issue 3, SPEC §7): `--backend auto|gpu|cpu` on `run`,
+//! The GPU path from the command line: `--backend auto|gpu|cpu` on `run`,
 //! `trace` and `validate`. On a machine with lavapipe (CI) `auto` takes it and says so, on
 //! stderr and in `summary.json`; with the Vulkan loader pointed at no driver `auto` falls back to
 //! the CPU with a message and `gpu` exits 2 with wgpu's reason and the fix, writing nothing.

@@ -1,4 +1,4 @@
-//! CPU ≈ GPU on every bundled scenario (issue 3): 256 runs of each file in `scenarios/`, with the
+//! CPU ≈ GPU on every bundled scenario: 256 runs of each file in `scenarios/`, with the
 //! rules of `tests/gpu_vs_cpu.rs` (tolerance, near-threshold and rounding-sensitive runs).
 //!
 //! The runs spread over the scenario's grid (16 speeds × 16 steering-wheel angles between its

@@ -1,4 +1,4 @@
-//! CPU ≈ GPU (SPEC §3, issue 3): the WGSL kernels on a real wgpu adapter (lavapipe in CI) against
+//! CPU ≈ GPU: the WGSL kernels on a real wgpu adapter (lavapipe in CI) against
 //! the CPU path in f32 (the same arithmetic) and in f64 (the truth), over the case set of
 //! `common/gpu_cases.rs` (lift-offs, frozen and followed rollovers, rough roads, tipping launches).
 //!

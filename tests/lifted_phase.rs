@@ -1,4 +1,4 @@
-//! The one-side-lifted phase with friction (issue 10): the stick/slip pivot of `lifted.rs`
+//! The one-side-lifted phase with friction: the stick/slip pivot of `lifted.rs`
 //! (`docs/model.md` §3) on a near-rigid car in quasi-static cornering at several friction levels.
 
 mod common;

@@ -1,4 +1,4 @@
-//! Magic Formula (SPEC §3): forces equal the PAC2002 equations for a published coefficient set to
+//! Magic Formula: forces equal the PAC2002 equations for a published coefficient set to
 //! 1e-4 relative.
 //!
 //! The reference values below were NOT produced by the Rust code: `tests/data/pac2002_reference.py`
@@ -811,8 +811,8 @@ const COMBINED: &[(usize, f64, f64, f64, f64, f64, f64)] = &[
     (2, 70000.0, 0.2, 10.0, 0.05, 15669.654918676371, -28505.74655062786),
 ];
 
-/// The `[*_RANGE]` limits of a property file (SPEC §2.2: "a tilted tire's camber stays within the
-/// range its `.tir` file declares"): camber beyond CAMMIN/CAMMAX, slip angle beyond ALPMIN/ALPMAX
+/// The `[*_RANGE]` limits of a property file (a tilted tire's camber stays within the range its
+/// `.tir` file declares): camber beyond CAMMIN/CAMMAX, slip angle beyond ALPMIN/ALPMAX
 /// and load above FZMAX give the force at the limit; FZMIN is not applied (a tire with no load has
 /// no force); a file without ranges limits nothing.
 #[test]

@@ -1,4 +1,4 @@
-//! `rollsweep merge` refuses what would not give the single-run result (SPEC §6, §8): a missing
+//! `rollsweep merge` refuses what would not give the single-run result: a missing
 //! shard, a duplicated shard, a shard of another scenario, a shard whose runs were tampered with —
 //! exit 2, the shard or folder named, nothing written.
 

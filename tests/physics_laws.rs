@@ -1,4 +1,4 @@
-//! The validation laws of SPEC §3 (all but CPU≈GPU), each against a known answer with its stated
+//! The validation laws of the model (all but CPU≈GPU, which `gpu_*` test), each against a known answer with its stated
 //! tolerance. Vehicles are built in code (`common::car`) so the laws test the model, not defaults.
 
 mod common;

@@ -1,4 +1,4 @@
-//! NHTSA's rollover resistance rating (issue 11, item 4): `rollsweep rate SCENARIO`, and the
+//! NHTSA's rollover resistance rating: `rollsweep rate SCENARIO`, and the
 //! published rating of a published vehicle reproduced by the risk model.
 
 use std::process::{Command, Output};

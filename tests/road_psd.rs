@@ -1,4 +1,4 @@
-//! Generated roads follow ISO 8608 (SPEC §3 "Roads"): their Welch PSD, averaged in third-octave
+//! Generated roads follow ISO 8608: their Welch PSD, averaged in third-octave
 //! bands and over realizations, is `Gd(n0)·(n/n0)^-2` within ±1.5 dB over 0.05–2 cycles/m; seeds
 //! reproduce and distinguish roads; the class is recovered from the PSD; profiles are periodic.
 

@@ -1,8 +1,8 @@
-//! The heavy-duty study end to end (issue 5, README "Response surface and threshold"):
+//! The heavy-duty study end to end (README "Response surface and threshold"):
 //! `rollsweep run scenarios/heavy_duty_study.toml --backend cpu --samples 2` then `rollsweep fit`
 //! gives R² ≥ 0.95 for max |LTR| over the unsaturated runs (order 2), a threshold curve that falls
-//! with speed, and a safe speed at 750°; at orders 1–4 no verdict says "safe" where runs rolled
-//! (issue 11), the contradiction counts are printed and in rsm.json; and no run's `ltr_max` comes
+//! with speed, and a safe speed at 750°; at orders 1–4 no verdict says "safe" where runs rolled,
+//! the contradiction counts are printed and in rsm.json; and no run's `ltr_max` comes
 //! from the start of the run.
 //!
 //! 240 runs of 30 s simulated (about 150 CPU-s, 75–80 s of wall time on two cores): the slowest
@@ -163,7 +163,7 @@ fn heavy_duty_study_fit_reaches_r2_095_with_a_falling_threshold_and_a_safe_speed
             }
         }
     }
-    // The paper's exclusion at order 4 is the case of issue 11: below the level over the whole
+    // The paper's exclusion at order 4 is the case a surface must not hide: below the level over the whole
     // swept range at 10 m/s while runs there rolled — refused, and said so.
     let x4 = dir.path().join("x4");
     let fit = rollsweep(&[

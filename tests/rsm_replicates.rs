@@ -1,4 +1,4 @@
-//! Honest replicates and verdicts inside the data, on the bundled fishhook sweep (issue 11): a
+//! Honest replicates and verdicts inside the data, on the bundled fishhook sweep: a
 //! flat road and nothing sampled, so `--samples 2` repeats every run bit for bit. `run` warns
 //! (stderr and summary.json), cells.csv counts one distinct run per cell and gives the Wilson
 //! interval of one observation, and `fit` counts each run once — the same degrees of freedom as

@@ -1,4 +1,4 @@
-//! The seeds' timelines (SPEC §3, issue 10): Ambrósio's jeep dolly rollover and Eger's curb trip.
+//! The seeds' timelines: Ambrósio's jeep dolly rollover and Eger's curb trip.
 //!
 //! - Jeep (`scenarios/jeep_launch.toml`, Ambrósio 2005 §4.3, SAE J2114 dolly): released airborne,
 //!   the wheels first touch the ground at 0.3 s and the roll cage at 0.75 s (fig. 31 text); here

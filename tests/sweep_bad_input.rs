@@ -1,5 +1,5 @@
 //! Broken sweep specifications exit 2 with `FILE: FIELD: REASON`, and nothing is written — not
-//! even the output folder (SPEC §6): unknown parameter paths, negative spreads, crossed bounds,
+//! even the output folder: unknown parameter paths, negative spreads, crossed bounds,
 //! a scale factor that makes a mass negative, a normal whose ±6 sd range leaves the parameter's
 //! domain, and runs whose combination of values breaks a cross-field rule.
 

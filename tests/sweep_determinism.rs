@@ -1,6 +1,6 @@
 //! A run is the same vehicle on any thread count, chunking or shard split: `runs.csv` and
 //! `cells.csv` are byte-identical across `RAYON_NUM_THREADS=1` and `=2`, two repeats, chunk sizes,
-//! and one shard vs shards merged (SPEC §4, §8).
+//! and one shard vs shards merged.
 
 mod sweep_support;
 

@@ -1,4 +1,4 @@
-//! Streaming and bounded memory (SPEC §4, issue 4): a sweep is produced and written chunk by
+//! Streaming and bounded memory: a sweep is produced and written chunk by
 //! chunk, so its peak memory does not grow with the number of runs. Measured in the child process
 //! itself (`peak_rss_bytes` in `summary.json` is its `VmHWM`), for a cheap scenario (3 steps a
 //! run, no continuation after t_end) at 20 000 and 200 000 runs.

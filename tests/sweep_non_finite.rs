@@ -1,4 +1,4 @@
-//! Non-finite runs (SPEC §2.4, §4): reported in `runs.csv` (`status` non_finite), counted in
+//! Non-finite runs: reported in `runs.csv` (`status` non_finite), counted in
 //! `cells.csv`'s `non_finite`, left out of every probability, mean and percentile, and counted in
 //! `summary.json`. Driven through the sweep executor with a backend that marks every third run of
 //! the CPU backend's results non-finite (a real blow-up is refused by the scenario checks).

@@ -1,4 +1,4 @@
-//! Progress on stderr (issue 4): an indicatif bar with runs done, ETA and vehicle-steps per second
+//! Progress on stderr: an indicatif bar with runs done, ETA and vehicle-steps per second
 //! on a terminal (a pseudo-terminal from util-linux `script`), plain lines otherwise, nothing with
 //! `--quiet`. The outputs are the same whichever is shown.
 

@@ -1,4 +1,4 @@
-//! Safe outputs (SPEC §6): an interrupted run leaves no `runs.csv`/`cells.csv`/`summary.json`,
+//! Safe outputs: an interrupted run leaves no `runs.csv`/`cells.csv`/`summary.json`,
 //! keeps its completed chunks in `OUT/.rollsweep-partial`, and `run --resume` finishes it with
 //! files byte-identical to an uninterrupted run.
 //!

@@ -1,4 +1,4 @@
-//! `trace` rows (issue 11): the initial state is the first row, every row is one instant (the state
+//! `trace` rows: the initial state is the first row, every row is one instant (the state
 //! at `t_s` and the quantities evaluated there), no row twice, `--every` respected, times written as
 //! steps × dt with dt's decimals.
 

@@ -1,4 +1,4 @@
-//! No verdict from an unfinished run (issue 11): a run that at `t_end` is lifted, airborne, past
+//! No verdict from an unfinished run: a run that at `t_end` is lifted, airborne, past
 //! the stability boundary or still rolling is continued until it settles or rolls over
 //! (`simulation.settle_max_s`, default 10 s); one still unsettled then is `undecided`, never safe.
 //!

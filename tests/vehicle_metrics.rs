@@ -1,4 +1,4 @@
-//! Static rollover metrics users look for (issue 11): the static stability factor SSF = T/(2h)
+//! Static rollover metrics users look for: the static stability factor SSF = T/(2h)
 //! and the static tip angle atan(T/(2h)) of every bundled vehicle, printed by `check` and equal to
 //! the value worked out by hand from the vehicle file.
 //!

@@ -1,4 +1,4 @@
-//! The GPU backend (SPEC §7, issue 3): the whole vehicle model of `model/` ported to WGSL compute
+//! The GPU backend: the whole vehicle model of `model/` ported to WGSL compute
 //! shaders (`shaders/`) and run with wgpu — one invocation per vehicle, many RK4 steps per
 //! dispatch, every vehicle in f32 with the arithmetic of the CPU's f32 path.
 //!

@@ -1,4 +1,4 @@
-//! Eger & Kiencke's rollover stability boundary (Eger 2000, eq. 24; SPEC §2.5).
+//! Eger & Kiencke's rollover stability boundary (Eger 2000, eq. 24).
 //!
 //! For the one-side-lifted rigid body with no further support force, the state leads to rollover
 //! when the kinetic energy exceeds the potential energy still needed to lift the CG over the pivot:

@@ -1,5 +1,5 @@
 //! Phase 1, road contact: the multibody yaw–roll–heave–pitch model with per-axle unsprung bodies on
-//! compliant unilateral tires (SPEC §2.2.1; derivation in `docs/model.md` §2).
+//! compliant unilateral tires (derivation in `docs/model.md` §2).
 //!
 //! Generalized coordinates (in the frame that moves forward at `u` and yaws at `r`): the lateral
 //! position `Y` of the lateral-link line shared by all bodies; the sprung body's roll `φ` about its

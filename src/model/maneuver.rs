@@ -1,4 +1,4 @@
-//! Driver inputs: steering-wheel angle vs time (SPEC §2.3) and the PID speed controller of the
+//! Driver inputs: steering-wheel angle vs time and the PID speed controller of the
 //! heavy-duty paper.
 //!
 //! Maneuvers: ramp-and-hold (heavy-duty paper fig. 13), J-turn, NHTSA fishhook (steer at a fixed

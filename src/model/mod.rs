@@ -1,4 +1,4 @@
-//! The vehicle model (SPEC §2): parameters, state, tires, suspension, road, maneuvers, the four
+//! The vehicle model: parameters, state, tires, suspension, road, maneuvers, the four
 //! phases of Eger's state machine, the stability boundary, and the integrator.
 //!
 //! Everything here is generic over [`Real`] (f64 reference, f32 GPU twin) and works on flat

@@ -1,5 +1,5 @@
-//! One whole vehicle run: integrate from the initial state to `t_end` and report the outcomes of
-//! SPEC §2.4, or the time history (`trace`).
+//! One whole vehicle run: integrate from the initial state to `t_end` and report its outcomes
+//! ([`Outcome`]: the `runs.csv` columns), or the time history (`trace`).
 
 use crate::model::contact::RoadView;
 use crate::model::params::Params;
@@ -7,7 +7,7 @@ use crate::model::state::{phase, slot, status, State};
 use crate::model::step::{body_roll, initial_state_on_road, roll_rate, step};
 use crate::model::Real;
 
-/// Per-run outcomes (SPEC §2.4). Times are `None` when the event never happened.
+/// Per-run outcomes. Times are `None` when the event never happened.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Outcome {
     /// Maximum |LTR|.

@@ -1,5 +1,5 @@
 //! Per-vehicle state: the continuous state vector integrated by RK4, the discrete phase, and the
-//! running per-run outcomes (SPEC §2.4). Flat and `#[repr(C)]` like the parameters.
+//! running per-run outcomes. Flat and `#[repr(C)]` like the parameters.
 //!
 //! The continuous state is one array of `N_DYN` reals whose slots are named by the constants in
 //! [`slot`]. Each phase integrates its own slots and leaves the others untouched; in particular the
@@ -74,7 +74,7 @@ pub mod slot {
 
 pub use slot::N_DYN;
 
-/// Discrete phases (Eger's state machine, SPEC §2.2).
+/// Discrete phases (Eger's state machine).
 pub mod phase {
     /// Every tire may carry load.
     pub const CONTACT: u32 = 0;

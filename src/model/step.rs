@@ -51,7 +51,7 @@ pub fn initial_state<R: Real>(p: &Params<R>) -> State<R> {
     st
 }
 
-/// Airborne release (SPEC §2.3; the dolly rollover of SAE J2114, Ambrósio's jeep test): the
+/// Airborne release (the dolly rollover of SAE J2114, Ambrósio's jeep test): the
 /// vehicle as a free rigid body (suspension locked at its static configuration) at the initial
 /// roll `Φ0`, its lowest wheel contact point `P` `init_height_m` above the road, the CG moving
 /// laterally at the initial lateral speed (the speed *of the CG*), the body turning at the initial
@@ -312,7 +312,7 @@ pub fn step<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) {
     }
 }
 
-/// Free-body contact events at the end of a step (SPEC §2.4, launches and trips): the first flight
+/// Free-body contact events at the end of a step (launches and trips): the first flight
 /// (no point of the vehicle on the road), the first wheel–road contact after a flight (the first
 /// landing) and the first body-corner or roof / roll-cage contact.
 fn record_ground_contacts<R: Real>(p: &Params<R>, st: &mut State<R>) {
@@ -580,7 +580,7 @@ fn switch_phase<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) -
                 mark_rolled(st);
                 return true;
             }
-            // The curb holds the vehicle in road contact (§3.6): the rigid reductions below
+            // The curb holds the vehicle in road contact: the rigid reductions below
             // project the multibody velocities onto one rigid motion, which would change the curb
             // point's speed — and so the curb force — at the switch. They wait until the curb
             // contact opens; meanwhile the multibody model carries the lifted wheels (the tires
@@ -785,7 +785,7 @@ fn wheel_point<R: Real>(p: &Params<R>, s: R) -> usize {
 /// wheel line where the pivot was, moving as the pivot did (lateral speed `V_P`, no vertical
 /// speed) and turning at the lifted roll rate. The free body's static geometry puts its CG at the
 /// static radius from the wheel line, not at the lifted `r`; its velocity is the rigid motion of
-/// *that* placement, so the wheel line's and the curb points' speeds are continuous (§3.6).
+/// *that* placement, so the wheel line's and the curb points' speeds are continuous.
 fn to_free_body_from_lifted<R: Real>(p: &Params<R>, st: &mut State<R>) {
     let s = st.pivot_side;
     let (al, ald) = (st.y[ALPHA], st.y[ALPHA_D]);

@@ -3,8 +3,8 @@
 //! The pure-slip equations are those of the PAC2002 property-file model of MSC Adams/Tire, the form
 //! of Pacejka, *Tyre and Vehicle Dynamics* (1st ed., 2002) that the heavy-duty paper's
 //! `PAC2002-315/80 R22.5` template uses. Combined slip is not PAC2002's `G` weighting functions but
-//! the normalized-slip friction ellipse documented at [`combined_forces`] (SPEC §2.1: "longitudinal
-//! and combined slip at least by friction ellipse").
+//! the normalized-slip friction ellipse documented at [`combined_forces`]: the least model that
+//! couples longitudinal and lateral slip through the friction limit.
 //!
 //! This is the reference path: exact `atan`/`sin`/`exp`, evaluated in `f64` for the truth and in `f32`
 //! as the twin of the WGSL kernel. To keep that mirror one-to-one the code has no heap, no loops and

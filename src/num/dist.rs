@@ -1,4 +1,4 @@
-//! Distributions of sampled parameters (SPEC §4): fixed, normal, truncated normal, uniform and
+//! Distributions of sampled parameters: fixed, normal, truncated normal, uniform and
 //! log-normal, each drawn by inversion from one uniform number, so a draw is a pure, monotone
 //! function of its counter-based uniform ([`crate::sweep::sample`]).
 //!

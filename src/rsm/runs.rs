@@ -1,4 +1,4 @@
-//! The data of a fit: `runs.csv` (one row per run, SPEC §6) read as a table of named columns, and
+//! The data of a fit: `runs.csv` (one row per run) read as a table of named columns, and
 //! the selection of the runs that enter the surface.
 //!
 //! Rows whose `status` is not `ok` (non-finite runs) are left out and counted; so are rows whose

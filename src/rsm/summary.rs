@@ -1,4 +1,4 @@
-//! What a fit reads from the sweep's `summary.json` (SPEC §6): the scenario echo — its name, path,
+//! What a fit reads from the sweep's `summary.json`: the scenario echo — its name, path,
 //! hash and resolved TOML text, from which the vehicle's maximum steering-wheel angle
 //! (`swa_max_deg` under `[vehicle.body]`) is taken — and the run counts and backend for the report.
 

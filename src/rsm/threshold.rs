@@ -4,7 +4,7 @@
 //! it, but solved on the surface by a bracketing root solver rather than read off the grid.
 //!
 //! "Safe" means `f < level`. Along each line the search covers the swept range of the factor only
-//! (SPEC §5: verdicts stay inside the data) and takes the first upward crossing of `level`: a
+//! (a verdict never reaches beyond the data) and takes the first upward crossing of `level`: a
 //! polynomial extrapolates poorly, so nothing is solved beyond the sampled box. A line outside
 //! the box (a maximum steering-wheel angle beyond the swept angles) gets no verdict at all
 //! ([`safe_x1`] is not called for it; the report says "outside the swept region").

@@ -1,4 +1,4 @@
-//! Sweeps (SPEC §4, §6, §8): the grid of cells, Monte Carlo sampling with counter-based seeds,
+//! Sweeps: the grid of cells, Monte Carlo sampling with counter-based seeds,
 //! chunked streaming execution with a resume journal, shards and their merge, per-cell statistics.
 //!
 //! Data flow: a [`Scenario`](crate::scenario::Scenario) → [`plan::Plan`] (cells, runs, every

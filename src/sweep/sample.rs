@@ -1,4 +1,4 @@
-//! Counter-based seeding of sampled parameters (SPEC §4): every random number of a run is a pure
+//! Counter-based seeding of sampled parameters: every random number of a run is a pure
 //! function of (master seed, cell index, sample index, purpose), never the state of a sequential
 //! generator, so a run is the same vehicle on any backend, thread count, chunking or shard.
 //!

@@ -1,4 +1,4 @@
-//! Shards (SPEC §8): `--shard I/N` (0-based) runs a deterministic, contiguous block of the run
+//! Shards: `--shard I/N` (0-based) runs a deterministic, contiguous block of the run
 //! list, so shards can run on different machines and `rollsweep merge` joins them.
 //!
 //! With `N ≤ cells`, shard I holds the whole cells `[⌊I·C/N⌋, ⌊(I+1)·C/N⌋)` — its `cells.csv` is

@@ -1,4 +1,4 @@
-//! Per-cell statistics of a sweep (SPEC §4): rollover probability with its Wilson 95 % interval,
+//! Per-cell statistics of a sweep: rollover probability with its Wilson 95 % interval,
 //! lift-off probability, mean and 95th percentile of max |LTR|, mean max roll. Non-finite runs are
 //! counted apart and left out of every probability and mean. Undecided runs (neither rolled nor
 //! settled by the end of their continuation, `model::run`) are counted apart too and left out of

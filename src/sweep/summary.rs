@@ -1,4 +1,4 @@
-//! `summary.json` (SPEC §6): the scenario echo, backend and device, the sweep's counts, the shard,
+//! `summary.json`: the scenario echo, backend and device, the sweep's counts, the shard,
 //! timings and throughput. A shard writes the same document for its part; `merge` reads the
 //! shards' and writes the whole sweep's.
 //!

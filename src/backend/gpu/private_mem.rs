@@ -1,5 +1,5 @@
 //! Private memory of one invocation of the `integrate` kernel, counted from naga's IR of the
-//! module the backend compiles (issue 12, item 3): the module-scope `var<private>` variables the
+//! module the backend compiles: the module-scope `var<private>` variables the
 //! entry point reaches, and the function-local `var`s of the entry point and of every function it
 //! calls. Sizes are naga's layouts of the WGSL types.
 //!
