@@ -28,6 +28,7 @@ pub mod backend;
 pub mod bench;
 pub mod fsio;
 pub mod model;
+pub mod num;
 pub mod rating;
 pub mod report;
 pub mod rsm;

@@ -1,4 +1,4 @@
-//! No verdict from an unfinished run (issue 11): a run that at `t_end` is lifted, airborne, past
+//! No verdict from an unfinished run: a run that at `t_end` is lifted, airborne, past
 //! the stability boundary or still rolling is continued until it settles or rolls over
 //! (`simulation.settle_max_s`, default 10 s); one still unsettled then is `undecided`, never safe.
 //!
@@ -21,8 +21,8 @@ use rollsweep::model::road::{generate, RoadProfile};
 use rollsweep::model::run::{run_one, Outcome};
 use rollsweep::model::state::phase;
 use rollsweep::scenario;
-use rollsweep::sweep::grid::road_seed;
 use rollsweep::sweep::plan::Plan;
+use rollsweep::sweep::sample::road_seed;
 use rollsweep::sweep::stats::cell_stats;
 
 /// Cells of the 9 m/s row of `heavy_duty_ramp.toml` (6 speeds × 20 angles, 180–750° by 30°):

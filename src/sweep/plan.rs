@@ -18,7 +18,7 @@ use crate::model::run::step_count;
 use crate::scenario::param_path::{check_run_params, RunExtras};
 use crate::scenario::sweep_spec::MAX_SAMPLES;
 use crate::scenario::Scenario;
-use crate::sweep::grid::road_seed;
+use crate::sweep::sample::road_seed;
 use crate::sweep::sample::{fnv1a64, run_key, uniform};
 
 /// Above this many cells, [`Plan::validate_extremes`] checks only the cells at the ends of the
@@ -310,7 +310,7 @@ impl<'a> Plan<'a> {
     /// in the cells at the ends of every grid axis. What `check` adds to [`Plan::validate`] when a
     /// sweep is too large to check run by run.
     pub fn validate_extremes(&self) -> Result<(), String> {
-        use crate::sweep::dist::Dist;
+        use crate::num::dist::Dist;
         let bounded: Vec<Option<(f64, f64)>> = self
             .scn
             .sampled

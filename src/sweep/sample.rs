@@ -1,23 +1,24 @@
-//! Counter-based seeding of sampled parameters (SPEC §4): every random number of a run is a pure
+//! Counter-based seeding of sampled parameters: every random number of a run is a pure
 //! function of (master seed, cell index, sample index, purpose), never the state of a sequential
 //! generator, so a run is the same vehicle on any backend, thread count, chunking or shard.
 //!
 //! The scheme, with `hash_u64(seed, stream, index) = counter_u64(counter_u64(seed, stream), index)`
-//! and `counter_u64` the SplitMix64 output at a counter ([`crate::model::road`]):
+//! and `counter_u64` the SplitMix64 output at a counter ([`crate::num::rng`]):
 //!
 //! * road realization of run (cell c, sample s): `road_seed = hash_u64(hash_u64(master, ROAD, c),
-//!   ROAD, s)` with `ROAD = 0x524f4144` ([`crate::sweep::grid::road_seed`]); the road's spectral
+//!   ROAD, s)` with `ROAD = 0x524f4144` ([`road_seed`]); the road's spectral
 //!   lines then draw from `hash_u64(road_seed, ROAD, track)` at counters `2k, 2k+1`;
 //! * run key: `run_key = hash_u64(hash_u64(master, SAMP, c), SAMP, s)` with `SAMP = 0x53414d50`;
 //! * parameter with canonical path `P`: `u = (counter_u64(hash_u64(run_key, PARAM, fnv1a64(P)), 0)
 //!   >> 11) + ½) · 2⁻⁵³`, a uniform in (0, 1) (never 0 or 1), with `PARAM = 0x5041524d`; the value
-//!   is the distribution's inverse CDF at `u` ([`crate::sweep::dist::Dist::sample`]).
+//!   is the distribution's inverse CDF at `u` ([`crate::num::dist::Dist::sample`]).
 //!
 //! The purpose is the FNV-1a 64 hash of the parameter's path, not its position in the file, so
 //! adding, removing or reordering other sampled parameters leaves a parameter's draws unchanged.
 
-use crate::model::road::{counter_u64, hash_u64};
-use crate::sweep::dist::Dist;
+use crate::model::road::ROAD_STREAM;
+use crate::num::dist::Dist;
+use crate::num::rng::{counter_u64, hash_u64};
 
 /// Stream id of run keys (`"SAMP"`).
 pub const SAMPLE_STREAM: u64 = 0x5341_4d50;
@@ -38,6 +39,16 @@ pub fn fnv1a64(text: &str) -> u64 {
 #[inline]
 pub fn run_key(master: u64, cell: u64, sample: u64) -> u64 {
     hash_u64(hash_u64(master, SAMPLE_STREAM, cell), SAMPLE_STREAM, sample)
+}
+
+/// Seed of the road realization of run (cell, sample); the same stream number as the road's
+/// spectral lines (`ROAD_STREAM`), applied twice.
+pub fn road_seed(master: u64, cell: usize, sample: usize) -> u64 {
+    hash_u64(
+        hash_u64(master, ROAD_STREAM, cell as u64),
+        ROAD_STREAM,
+        sample as u64,
+    )
 }
 
 /// The uniform in (0, 1) of `purpose` in the run with key `run_key`.
