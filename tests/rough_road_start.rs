@@ -184,3 +184,56 @@ fn the_settle_finds_the_physical_equilibrium_on_a_rougher_road() {
         assert!(o.lift_off_s != Some(0.0) && !o.rollover, "run {i}: {o:?}");
     }
 }
+
+/// The settle's cost per run on every bundled scenario (issue 12 item 4), counted, not timed:
+/// one run per cell, each started as a sweep starts it (`settle_on_road` on the run's own
+/// parameters and road). Flat roads need no settle; on the rough roads a settle must stay a
+/// few steps' worth of model evaluations (a step is 4), not the ≈ 250 steps of the old Newton.
+#[test]
+fn the_settle_costs_a_few_steps_per_run_on_every_bundled_scenario() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    names.sort();
+    let mut settled_scenarios = 0;
+    for path in names {
+        let scn = scenario::load(&path).unwrap();
+        let plan = Plan::new(&scn, 1, scn.seed).unwrap();
+        let (mut runs, mut evals, mut most) = (0u64, 0usize, 0usize);
+        for cell in 0..plan.cells() {
+            let run = plan.run(cell, 0);
+            let Some(spec) = run.road else {
+                let mut st = initial_state(&run.params);
+                assert!(settle_on_road(&run.params, &RoadView::flat(), &mut st).is_none());
+                continue;
+            };
+            let road = generate(&spec, road_seed(scn.seed, cell as usize, 0));
+            let mut st = initial_state(&run.params);
+            if let Some(s) = settle_on_road(&run.params, &view(&road), &mut st) {
+                assert!(s.converged, "{}: cell {cell}: {s:?}", path.display());
+                runs += 1;
+                evals += s.evaluations;
+                most = most.max(s.evaluations);
+            }
+        }
+        let name = path.file_stem().unwrap().to_string_lossy();
+        if runs == 0 {
+            println!("{name}: flat road, no settle ({} runs)", plan.cells());
+            continue;
+        }
+        settled_scenarios += 1;
+        println!(
+            "{name}: {runs} settles, {:.1} model evaluations per run on average (≈ {:.1} steps), \
+             at most {most} (≈ {:.1} steps); a run is {} steps",
+            evals as f64 / runs as f64,
+            evals as f64 / runs as f64 / 4.0,
+            most as f64 / 4.0,
+            plan.steps_per_run()
+        );
+        assert!(most <= 200, "{name}: a settle took {most} evaluations");
+    }
+    assert!(settled_scenarios >= 2, "the heavy-duty ramp and study settle");
+}
