@@ -235,5 +235,8 @@ fn the_settle_costs_a_few_steps_per_run_on_every_bundled_scenario() {
         );
         assert!(most <= 200, "{name}: a settle took {most} evaluations");
     }
-    assert!(settled_scenarios >= 2, "the heavy-duty ramp and study settle");
+    assert!(
+        settled_scenarios >= 2,
+        "the heavy-duty ramp and study settle"
+    );
 }

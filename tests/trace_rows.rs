@@ -71,10 +71,13 @@ fn first_row_is_the_initial_state_and_no_row_comes_twice() {
         out.rollover_s.unwrap(),
         "the rolled, frozen state is at the rollover time, once"
     );
+    // The scenario's step is a whole number of milliseconds (4 ms as shipped).
+    let ms = (p.dt_s * 1000.0).round() as u64;
+    assert_eq!(ms as f64 / 1000.0, p.dt_s);
     for r in &rows {
         assert_eq!(r.t_s, clock_s(r.step as f64, p.dt_s), "t = steps·dt");
-        // dt = 0.001 s: the decimal k/1000 itself (written "23.304", no float noise).
-        assert_eq!(r.t_s, r.step as f64 / 1000.0);
+        // The decimal k·ms/1000 itself (written "1.644", no float noise).
+        assert_eq!(r.t_s, (r.step * ms) as f64 / 1000.0);
     }
 }
 
@@ -88,7 +91,9 @@ fn every_row_is_one_instant_the_final_state_of_a_shorter_run() {
     let road = RoadView::flat();
     let (rows, _) = trace(&p, &road, 1);
     let lifted = rows.iter().position(|r| r.phase == phase::LIFTED).unwrap();
-    for k in [1, 250, 1234, lifted - 1, lifted, lifted + 3] {
+    // Steps at 0.25 s and 1.234 s (250 and 1234 at 1 ms; the scenario's step as shipped).
+    let at = |t: f64| (t / p.dt_s).round() as usize;
+    for k in [1, at(0.25), at(1.234), lifted - 1, lifted, lifted + 3] {
         let mut q = p;
         q.t_end_s = k as f64 * p.dt_s;
         q.settle_max_s = 0.0;
