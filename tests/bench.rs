@@ -125,11 +125,13 @@ fn report_has_a_row_per_backend_and_vehicle_count() {
     assert_eq!(r.sim_time_s, 0.2);
     assert_eq!(r.scenario_t_end_s, 8.0);
     assert_eq!(r.cells, 7 * 7);
+    // 0.2 s at the scenario's step (200 steps at 1 ms, 50 at the shipped 4 ms).
+    let per_run = (0.2 / r.dt_s).round() as u64;
     for b in &backends {
         for n in [3, 8] {
             let x = row(&r, *b, n);
             // The fishhook steers from 1 s: nothing stops in 0.2 s.
-            assert_eq!(x.planned_steps, n as u64 * 200, "{b} × {n}");
+            assert_eq!(x.planned_steps, n as u64 * per_run, "{b} × {n}");
             assert_eq!(x.vehicle_steps, x.planned_steps, "{b} × {n}");
             assert_eq!(x.stopped, 0);
             assert_eq!(x.wall_s_all.len(), 2);
@@ -161,7 +163,7 @@ fn report_has_a_row_per_backend_and_vehicle_count() {
         assert!(json["fixed"]["gpu_pipeline_s"].as_f64().unwrap() > 0.0);
     }
     assert_eq!(json["rows"][0]["backend"], "cpu-f64");
-    assert_eq!(json["rows"][0]["vehicle_steps"], 600);
+    assert_eq!(json["rows"][0]["vehicle_steps"], 3 * per_run);
 }
 
 #[test]
@@ -195,7 +197,9 @@ fn vehicle_steps_are_the_steps_the_runs_integrated() {
     };
     let g = gpu();
     let r = bench(&opts, g).unwrap();
-    let planned = n as u64 * 1000;
+    // 1 s at the scenario's step (1000 steps at 1 ms, 500 at the shipped 2 ms).
+    let per_run = (t / batch.jobs[0].params.dt_s).round() as u64;
+    let planned = n as u64 * per_run;
     let mut cpu_f32_steps = Vec::new();
     for (b, precision) in [
         (BenchBackend::CpuF64, Precision::F64),
@@ -214,7 +218,7 @@ fn vehicle_steps_are_the_steps_the_runs_integrated() {
         assert_eq!(x.vehicle_steps, want.iter().sum::<u64>(), "{b}");
         assert_eq!(x.vehicle_steps, batch_steps(&batch, &out, precision));
         assert_eq!(x.planned_steps, planned);
-        let stopped = want.iter().filter(|s| **s < 1000).count();
+        let stopped = want.iter().filter(|s| **s < per_run).count();
         assert_eq!(x.stopped, stopped, "{b}");
         assert!(
             (1..n).contains(&stopped),
@@ -609,4 +613,41 @@ fn counted_runs_are_the_f64_runs_and_count_every_phase() {
     );
     let flops = w.contact.flops + w.lifted.flops + w.airborne.flops + w.rolled.flops;
     assert!((w.flops_per_step * counted as f64 / flops as f64 - 1.0).abs() < 1e-12);
+}
+
+/// Issue 12's target: the whole heavy-duty study (120 000 runs of 60 000 steps at the shipped
+/// 0.5 ms) in at most 30 min on this 2-core machine, on the best backend, extrapolated from one
+/// shard of 2000 (the first 60 runs) by its wall time, as the README's *Throughput of the
+/// heavy-duty study* measures it. A benchmark, not a CI test: run it on an idle machine.
+#[test]
+#[ignore = "not met: shard 0/2000 on cpu-simd took 104.7 s wall under load 11-14 (2000 × = 58 h), \
+            9.60 s of CPU time (2000 × 9.60 s / 2 cores ≈ 2.7 h idle), 2026-12-17; target 30 min"]
+fn the_heavy_duty_study_takes_at_most_half_an_hour() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rollsweep"))
+        .arg("run")
+        .arg(scenarios().join("heavy_duty_study.toml"))
+        .args([
+            "--shard",
+            "0/2000",
+            "--backend",
+            "cpu-simd",
+            "--quiet",
+            "--out",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(dir.path().join("summary.json")).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(summary["runs"], 60);
+    let total = summary["timings_s"]["total"].as_f64().unwrap();
+    let whole = 2000.0 * total;
+    println!("shard 0/2000: {total:.1} s; the whole study extrapolated: {whole:.0} s");
+    assert!(whole <= 1800.0, "{whole:.0} s");
 }
