@@ -620,8 +620,9 @@ fn counted_runs_are_the_f64_runs_and_count_every_phase() {
 /// shard of 2000 (the first 60 runs) by its wall time, as the README's *Throughput of the
 /// heavy-duty study* measures it. A benchmark, not a CI test: run it on an idle machine.
 #[test]
-#[ignore = "not met: shard 0/2000 on cpu-simd took 104.7 s wall under load 11-14 (2000 × = 58 h), \
-            9.60 s of CPU time (2000 × 9.60 s / 2 cores ≈ 2.7 h idle), 2026-12-17; target 30 min"]
+#[ignore = "not met: on the idle machine shard 0/200 (600 runs) on cpu-simd took 108.5 s wall \
+            (200 × = 6.0 h), 2026-12-17 19:23 UTC; under load 11-14 shard 0/2000 took 104.7 s; \
+            target 30 min"]
 fn the_heavy_duty_study_takes_at_most_half_an_hour() {
     let dir = tempfile::tempdir().unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_rollsweep"))
