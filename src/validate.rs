@@ -398,13 +398,7 @@ pub fn compare(
     let n = batch.jobs.len();
     assert!(drives.len() == n && labels.len() == n);
     let g = tested.run(batch)?;
-    if g.len() != n {
-        return Err(BackendError::OutcomeCount {
-            backend: tested.name(),
-            got: g.len(),
-            runs: n,
-        });
-    }
+    crate::backend::check_outcome_count(tested, &g, batch)?;
     let c32 = Cpu {
         precision: crate::backend::Precision::F32,
     }

@@ -54,6 +54,23 @@ pub enum BackendError {
     },
 }
 
+/// Checks that `backend` gave one outcome per job of `batch` (a failed batch is an error, never a
+/// batch of wrong length that would shift every later run's outcome onto another run).
+pub fn check_outcome_count(
+    backend: &dyn Backend,
+    got: &[Outcome],
+    batch: &Batch,
+) -> Result<(), BackendError> {
+    if got.len() == batch.jobs.len() {
+        return Ok(());
+    }
+    Err(BackendError::OutcomeCount {
+        backend: backend.name(),
+        got: got.len(),
+        runs: batch.jobs.len(),
+    })
+}
+
 /// How a backend wants a sweep cut into chunks by default (the outputs never depend on it): at
 /// least `min_runs` and at most `max_runs` runs per chunk, at most `road_budget_bytes` of road
 /// profiles per chunk.
@@ -121,5 +138,42 @@ pub trait Backend {
         let out = self.run(batch)?;
         finished.fetch_add(out.len() as u64, std::sync::atomic::Ordering::Relaxed);
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Short;
+    impl Backend for Short {
+        fn name(&self) -> &'static str {
+            "short"
+        }
+        fn device(&self) -> String {
+            "none".into()
+        }
+        fn run(&self, _batch: &Batch) -> Result<Vec<Outcome>, BackendError> {
+            Ok(Vec::new())
+        }
+    }
+
+    #[test]
+    fn a_batch_answered_with_too_few_outcomes_is_an_error() {
+        let job = Job {
+            params: Params::<f64>::default(),
+            road: None,
+        };
+        let batch = Batch {
+            jobs: vec![job.clone(), job],
+            roads: Vec::new(),
+        };
+        let got = Short.run(&batch).unwrap();
+        let e = check_outcome_count(&Short, &got, &batch).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "backend short returned 0 outcomes for 2 runs"
+        );
+        assert!(check_outcome_count(&Short, &got, &Batch::default()).is_ok());
     }
 }

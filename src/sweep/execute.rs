@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicU64;
 use std::time::Instant;
 
-use crate::backend::{Backend, BackendError, ChunkHint};
+use crate::backend::{check_outcome_count, Backend, ChunkHint};
 use crate::report::runs_csv::RunRecord;
 use crate::sweep::assemble::Assembler;
 use crate::sweep::error::{io, SweepError};
@@ -158,13 +158,7 @@ pub fn execute(plan: &Plan, backend: &dyn Backend, opts: &Options) -> Result<Sum
                 journal: opts.out.join(crate::sweep::journal::JOURNAL_DIR),
                 source,
             })?;
-        if outcomes.len() != batch.jobs.len() {
-            return Err(SweepError::Batch(BackendError::OutcomeCount {
-                backend: backend.name(),
-                got: outcomes.len(),
-                runs: batch.jobs.len(),
-            }));
-        }
+        check_outcome_count(backend, &outcomes, &batch).map_err(SweepError::Batch)?;
         // Each run's vehicle SSF and tip angle when the vehicles differ (sampled, swept).
         let mut outcomes = outcomes;
         note_vehicle_ssf(plan, &batch, &mut outcomes);

@@ -35,15 +35,7 @@ pub fn sweep(plan: &Plan, backend: &dyn Backend) -> Result<Results, SweepError> 
         let end = (start + chunk).min(runs);
         let (batch, _) = plan.batch(start..end);
         let mut got = backend.run(&batch)?;
-        if got.len() != batch.jobs.len() {
-            return Err(SweepError::Batch(
-                crate::backend::BackendError::OutcomeCount {
-                    backend: backend.name(),
-                    got: got.len(),
-                    runs: batch.jobs.len(),
-                },
-            ));
-        }
+        crate::backend::check_outcome_count(backend, &got, &batch).map_err(SweepError::Batch)?;
         note_vehicle_ssf(plan, &batch, &mut got);
         outcomes.extend(got);
         start = end;
