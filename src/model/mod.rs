@@ -12,6 +12,7 @@ pub mod freebody;
 pub mod lane;
 pub mod lifted;
 pub mod maneuver;
+pub(crate) mod param_tables;
 pub mod params;
 pub mod real;
 pub mod road;

@@ -9,6 +9,10 @@
 //!
 //! Frames and signs follow ISO 8855: x forward, y left, z up, roll positive right side down.
 
+use crate::model::param_tables::{
+    all_tables, axle_table, body_table, curb_table, initial_table, simulation_table, speed_table,
+    suspension_table,
+};
 use crate::model::tire::TireCoeffs;
 use crate::model::Real;
 
@@ -69,59 +73,136 @@ macro_rules! shared_struct {
     };
 }
 
-shared_struct! {
+/// Declares a [`shared_struct!`] whose fields are the words the parameter tables' lines write
+/// (`model::param_tables`: every line with a `SLOT`, in the order of [`all_tables!`] and of the
+/// lines) followed by the fields declared here by hand (the words no table line writes).
+///
+/// A tt-muncher: the entry asks `all_tables!` for the table list; for each table of this struct
+/// it calls the table with itself as the callback (`@lines`), turns the lines into
+/// `[SLOT] [line]` pairs and munches them one at a time (`@line`), skipping `none` and
+/// appending a field with its doc ([`word_doc!`], the `#[word]` text, the line's doc); after
+/// the last table it emits `shared_struct!` with the collected fields and the hand ones.
+macro_rules! table_struct {
+    ($(#[$m:meta])* pub struct $name:ident<$r:ident> { $($hand:tt)* }) => {
+        all_tables! { table_struct [@tables $name $r [$(#[$m])* pub struct $name<$r>] [$($hand)*]] }
+    };
+    ([@tables $tag:ident $r:ident $decl:tt $hand:tt] $($t:ident $p:literal => $s:ident;)*) => {
+        table_struct! { @next $tag $r [$($t $p $s)*] [] $decl $hand }
+    };
+    // The next table of this struct, or the struct.
+    (@next $tag:ident $r:ident [] [$($acc:tt)*] [$($decl:tt)*] [$($hand:tt)*]) => {
+        shared_struct! { $($decl)* { $($acc)* $($hand)* } }
+    };
+    (@next Params $r:ident [$t:ident $p:literal Params $($rest:tt)*] $acc:tt $decl:tt $hand:tt) => {
+        $t! { table_struct [@lines Params $r $p [$($rest)*] $acc $decl $hand] }
+    };
+    (@next AxleParams $r:ident [$t:ident $p:literal AxleParams $($rest:tt)*] $acc:tt $decl:tt $hand:tt) => {
+        $t! { table_struct [@lines AxleParams $r $p [$($rest)*] $acc $decl $hand] }
+    };
+    (@next $tag:ident $r:ident [$t:ident $p:literal $s:ident $($rest:tt)*] $acc:tt $decl:tt $hand:tt) => {
+        table_struct! { @next $tag $r [$($rest)*] $acc $decl $hand }
+    };
+    // One table's lines, as `[SLOT] [line]` pairs.
+    ([@lines $tag:ident $r:ident $p:literal $rest:tt $acc:tt $decl:tt $hand:tt]
+     $( $(#[doc = $doc:literal])* $(#[word = $w:literal])* $name:ident : $ty:tt, $unit:literal,
+        $rule:expr, $kind:ident $(($dflt:expr))? => $slot:ident $(* $a:tt)?, $sweep:ident; )*) => {
+        table_struct! { @line $tag $r $p $rest $acc $decl $hand
+            $( [$slot $(* $a)?] [$name $unit $kind [$($doc)*] [$($w)*]] )*
+        }
+    };
+    (@line $tag:ident $r:ident $p:literal $rest:tt $acc:tt $decl:tt $hand:tt) => {
+        table_struct! { @next $tag $r $rest $acc $decl $hand }
+    };
+    (@line $tag:ident $r:ident $p:literal $rest:tt $acc:tt $decl:tt $hand:tt
+     [none] $line:tt $($more:tt)*) => {
+        table_struct! { @line $tag $r $p $rest $acc $decl $hand $($more)* }
+    };
+    (@line $tag:ident $r:ident $p:literal $rest:tt [$($acc:tt)*] $decl:tt $hand:tt
+     [$slot:ident $(* $a:tt)?] [$name:ident $unit:literal $kind:ident [$($doc:literal)*] [$($w:literal)*]]
+     $($more:tt)*) => {
+        table_struct! { @line $tag $r $p $rest
+            [$($acc)*
+                #[doc = word_doc!($p, $name, $unit, $kind $(* $a)?)]
+                $(#[doc = $w])*
+                #[doc = ""]
+                #[doc = " The file field:"]
+                $(#[doc = $doc])*
+                pub $slot: $r,
+            ]
+            $decl $hand $($more)*
+        }
+    };
+}
+
+/// The first line of a generated word's doc: the file field it comes from, the factor, the
+/// unit of the word, and what the word holds when the field is absent.
+macro_rules! word_doc {
+    ($p:literal, $name:ident, $unit:literal, $kind:ident) => {
+        concat!(
+            " Word of `",
+            $p,
+            ".",
+            stringify!($name),
+            "`, ",
+            $unit,
+            kind_doc!($kind)
+        )
+    };
+    ($p:literal, $name:ident, $unit:literal, $kind:ident * DEG) => {
+        concat!(
+            " Word of `",
+            $p,
+            ".",
+            stringify!($name),
+            "` × π/180 (",
+            $unit,
+            " in radians)",
+            kind_doc!($kind)
+        )
+    };
+    ($p:literal, $name:ident, $unit:literal, $kind:ident * $a:tt) => {
+        concat!(
+            " Word of `",
+            $p,
+            ".",
+            stringify!($name),
+            "` × ",
+            stringify!($a),
+            ", ",
+            $unit,
+            kind_doc!($kind)
+        )
+    };
+}
+
+/// What a generated word holds, by the line's kind.
+macro_rules! kind_doc {
+    (required) => {
+        "."
+    };
+    (default) => {
+        " (the default when absent)."
+    };
+    (derived) => {
+        " (when absent, the default derived from other fields, by hand in `scenario`)."
+    };
+    (off) => {
+        " (0 when absent: off)."
+    };
+    (by_hand) => {
+        " (checked and written by hand in `scenario`)."
+    };
+}
+
+table_struct! {
 /// One axle: geometry, unsprung body, tires and the lumped suspension of each side.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
 pub struct AxleParams<R> {
-    /// Longitudinal position of the axle relative to the sprung CG, m (forward positive).
-    pub x_m: R,
-    /// Lateral distance from the centreline to the tire (or dual-tire pair) centre, m (half track).
-    pub half_track_m: R,
-    /// Lateral distance from the centreline to the spring/damper of each side, m.
-    pub spring_half_spacing_m: R,
-    /// Static loaded radius: wheel-centre height above the road at static equilibrium, m.
-    pub wheel_radius_m: R,
-    /// Unsprung mass of the whole axle (both sides, wheels included), kg.
-    pub unsprung_mass_kg: R,
-    /// Roll inertia of the unsprung axle about its own CG, kg·m².
-    pub unsprung_roll_inertia_kgm2: R,
-    /// Roll-centre height above the road, m: where the axle's lateral links act on the body.
-    pub roll_centre_height_m: R,
-    /// Tires per side: 1 (single) or 2 (dual, lumped at the pair centre).
-    pub tires_per_side: R,
-    /// Vertical stiffness of one tire, N/m.
-    pub tire_vertical_stiffness_npm: R,
-    /// Vertical damping of one tire, N·s/m.
-    pub tire_vertical_damping_nspm: R,
-    /// Ackermann lever ratio `L_i / L_1` (0: unsteered; 1: first axle): `tan δ_i = ratio · tan δ_1`.
-    pub ackermann_ratio: R,
+    // The words of the table lines (`model::param_tables`) come first, generated; then the words
+    // no table line writes.
     /// Spring law: 0 linear, 1 hydro-pneumatic gas spring.
     pub spring_kind: R,
-    /// Linear spring rate of one side, N/m (also the travel-limit base stiffness for gas springs).
-    pub spring_rate_npm: R,
-    /// Gas spring: pressure at zero compression, Pa.
-    pub gas_p0_pa: R,
-    /// Gas spring: piston area, m².
-    pub gas_area_m2: R,
-    /// Gas spring: gas volume at zero compression, m³.
-    pub gas_volume_m3: R,
-    /// Gas spring: polytropic exponent (1 isothermal … 1.4 adiabatic).
-    pub gas_exponent: R,
-    /// Damper coefficient in bump (compression), N·s/m.
-    pub damper_bump_nspm: R,
-    /// Damper coefficient in rebound (extension), N·s/m.
-    pub damper_rebound_nspm: R,
-    /// Travel `x0` from static beyond which Eger's exponential limit law acts, m.
-    pub travel_limit_m: R,
-    /// Length scale `x_c` of the exponential stiffness growth beyond the limit, m.
-    pub limit_stiffness_length_m: R,
-    /// Length scale `x_d` of the exponential damping growth beyond the limit, m.
-    pub limit_damping_length_m: R,
-    /// Anti-roll bar stiffness, N·m/rad (body roll relative to axle roll).
-    pub arb_nmprad: R,
-    /// Fraction of the drive force applied at this axle (all axles sum to 1).
-    pub drive_share: R,
     // ---- derived by `Params::finalize` ----
     /// Static vertical load of the tires of the left side (all tires of that side), N.
     pub static_tire_load_left_n: R,
@@ -137,19 +218,6 @@ pub struct AxleParams<R> {
     pub gas_static_x_right_m: R,
     /// Lever from the roll centre up to the unsprung CG (= wheel radius − roll-centre height), m.
     pub unsprung_arm_m: R,
-    /// Section width of one tire, m (an input, after the derived fields for the f32 layout):
-    /// the free body's wheel lines touch with the lowest point of a torus of this cross-section
-    /// diameter (`freebody::offset`); 0: a point at the tread centre.
-    pub tire_section_width_m: R,
-    /// Nominal rim radius, m (MF-Tyre `RIM_RADIUS`: half the rim diameter of the size code): the
-    /// free body's wheel lines bottom on the rim (`freebody::rim_point`); 0: no bottoming.
-    pub rim_radius_m: R,
-    /// Rim width, m (MF-Tyre `RIM_WIDTH`).
-    pub rim_width_m: R,
-    /// Distance to the rim at which bottoming starts, m (MF-Tyre `BOTTOM_OFFST`).
-    pub tire_bottom_offset_m: R,
-    /// Vertical stiffness of one bottomed tire, N/m (MF-Tyre `BOTTOM_STIFF`).
-    pub tire_bottom_stiffness_npm: R,
 }}
 
 shared_struct! {
@@ -167,38 +235,35 @@ pub struct BodyPoint<R> {
     pub active: R,
 }}
 
-shared_struct! {
+table_struct! {
 /// All parameters of one vehicle run (vehicle, maneuver, speed control, initial state, contacts,
 /// integration). See `docs/scenario.md` for the user-facing names and defaults.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Params<R> {
-    // ---- vehicle body ----
+    // The words of the table lines (`model::param_tables`) come first, generated; then the words
+    // no table line writes.
+    // ---- written by hand in the scenario layer ----
     /// Number of axles in use (2..=MAX_AXLES).
     pub n_axles: R,
-    /// Sprung mass, kg.
-    pub sprung_mass_kg: R,
-    /// Sprung CG height above the road at static equilibrium, m.
-    pub sprung_cg_height_m: R,
-    /// Sprung CG lateral offset (payload offset), m, left positive.
-    pub sprung_cg_lateral_m: R,
-    /// Sprung roll inertia about its CG, kg·m².
-    pub sprung_roll_inertia_kgm2: R,
-    /// Sprung pitch inertia about its CG, kg·m².
-    pub sprung_pitch_inertia_kgm2: R,
-    /// Yaw inertia of the whole vehicle about its CG, kg·m².
-    pub yaw_inertia_kgm2: R,
-    /// Gravity, m/s².
-    pub gravity_mps2: R,
-    /// Rolling-resistance coefficient (force / vertical load).
-    pub rolling_resistance: R,
+    /// Largest steering-wheel angle of the vehicle, rad (`body.swa_max_deg` in radians).
+    pub swa_max_rad: R,
+    /// 0: PID drive-force controller to `speed_target_mps`; 1: free rolling (`speed.mode`).
+    pub speed_mode: R,
+    /// Target speed, m/s (the cell's speed).
+    pub speed_target_mps: R,
+    /// Initial forward speed, m/s (the cell's speed).
+    pub init_speed_mps: R,
+    /// 1 when a curb exists.
+    pub curb_active: R,
+    // ---- [road] ----
     /// Road friction scaling μ_road/μ_nominal applied to the tire's μ (0: frictionless).
     pub road_friction_scale: R,
-    /// Steering ratio: steering-wheel angle / first-axle road-wheel angle.
-    pub steering_ratio: R,
-    /// Largest steering-wheel angle of the vehicle, rad.
-    pub swa_max_rad: R,
-    // ---- maneuver ----
+    /// Road period length, m (0: flat road).
+    pub road_length_m: R,
+    /// Road sample spacing, m.
+    pub road_dx_m: R,
+    // ---- [maneuver] ----
     /// Steering input kind (`maneuver_kind`).
     pub maneuver_kind: R,
     /// Steering-wheel amplitude of this run, rad.
@@ -219,89 +284,14 @@ pub struct Params<R> {
     pub table_t_s: [R; MAX_TABLE],
     /// Steering table steering-wheel angles, rad.
     pub table_swa_rad: [R; MAX_TABLE],
-    // ---- speed ----
-    /// 0: PID drive-force controller to `speed_target_mps`; 1: free rolling.
-    pub speed_mode: R,
-    /// Target speed, m/s.
-    pub speed_target_mps: R,
-    /// PID proportional gain, N/(m/s).
-    pub pid_kp: R,
-    /// PID integral gain, N/m.
-    pub pid_ki: R,
-    /// PID derivative gain, N·s²/m.
-    pub pid_kd: R,
-    /// PID derivative filter time constant, s.
-    pub pid_filter_s: R,
-    /// Drive/brake force limit, N (absolute).
-    pub drive_force_max_n: R,
-    // ---- initial conditions ----
-    /// Initial forward speed, m/s.
-    pub init_speed_mps: R,
-    /// Initial lateral speed, m/s.
-    pub init_lateral_speed_mps: R,
-    /// Initial roll, rad: rigid rotation about the outer tire contact line (inner wheels lifted).
-    pub init_roll_rad: R,
-    /// Initial roll rate, rad/s.
-    pub init_roll_rate_rps: R,
-    /// Release height, m: 0 starts the run on the road; > 0 releases the vehicle airborne (a free
-    /// rigid body, suspension at its static configuration) with its lowest wheel contact point
-    /// this high above the road (the dolly rollover of SAE J2114).
-    pub init_height_m: R,
-    // ---- rollover ----
+    // ---- [rollover] ----
     /// Rollover angle, rad; 0 selects the static tip angle (CG over the outer contact line).
     pub rollover_angle_rad: R,
     /// 1: follow the rollover with the free-body contact model; 0: freeze at rollover.
     pub follow_rollover: R,
-    // ---- curb (lateral obstacle) ----
-    /// 1 when a curb exists.
-    pub curb_active: R,
-    /// Lateral position of the curb face, m (in the initial vehicle frame; the vehicle slides into it).
-    pub curb_y_m: R,
-    /// Curb height, m.
-    pub curb_height_m: R,
-    /// Lankarani–Nikravesh stiffness of curb contact, N/m^n.
-    pub curb_stiffness: R,
-    /// Lankarani–Nikravesh exponent of curb contact.
-    pub curb_exponent: R,
-    /// Coefficient of restitution of curb contact.
-    pub curb_restitution: R,
-    // ---- body contact (free body) ----
-    /// Lankarani–Nikravesh stiffness of body/roll-cage ground contact, N/m^n.
-    pub body_contact_stiffness: R,
-    /// Lankarani–Nikravesh exponent of body contact.
-    pub body_contact_exponent: R,
-    /// Coefficient of restitution of body contact.
-    pub body_contact_restitution: R,
-    /// Coulomb friction coefficient of body contact.
-    pub body_contact_friction: R,
-    /// Half width of the body (its side walls), m.
-    pub body_half_width_m: R,
-    /// Height of the body's lower corners (sills) above the road at static equilibrium, m.
-    pub body_bottom_height_m: R,
-    /// Height of the roof / roll-cage corners above the road at static equilibrium, m.
-    pub body_roof_height_m: R,
-    /// Half width of the roof / roll cage, m.
-    pub roof_half_width_m: R,
-    // ---- integration ----
-    /// Time step, s.
-    pub dt_s: R,
-    /// Simulated time, s.
-    pub t_end_s: R,
-    /// Longest continuation after `t_end_s` of a run that has not settled there, s (0: none; see
-    /// `model::run`).
-    pub settle_max_s: R,
-    /// Settled: |body roll rate| below this, rad/s.
-    pub settle_roll_rate_rps: R,
-    /// Settled: calm (road contact, inside the stability boundary, |roll rate| below the level)
-    /// for this long without a break, s.
-    pub settle_hold_s: R,
     /// Time-to-rollover warning level, s: the run's TTR warning is the first time its predicted
     /// time to rollover ([`crate::model::run::time_to_rollover`]) falls below this.
     pub ttr_warning_s: R,
-    /// Road period length, m (0: flat road).
-    pub road_length_m: R,
-    /// Road sample spacing, m.
-    pub road_dx_m: R,
     // ---- derived by `finalize` ----
     /// Total mass, kg.
     pub total_mass_kg: R,

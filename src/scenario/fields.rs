@@ -8,6 +8,7 @@ use std::mem::{offset_of, size_of};
 
 use crate::model::params::{AxleParams, Params};
 use crate::scenario::check::Rule;
+use crate::scenario::common::{INITIAL_LATERAL_SPEED_RULE, INITIAL_ROLL_RATE_RULE};
 use crate::scenario::table::{
     axle_table, body_table, curb_table, field_list, initial_table, simulation_table, speed_table,
     suspension_table,

@@ -1,41 +1,9 @@
-//! The parameter tables: every `[body]`, `[[axle]]` and `[axle.suspension]` field of a vehicle and
-//! every `[initial]`, `[speed]`, `[curb]` and `[simulation]` field of a scenario declared once, as
-//! one line, and the generators that turn a table into the code that used to be written by hand in
-//! four to six places.
+//! The generators of the scenario layer: from each parameter table of
+//! [`crate::model::param_tables`] (the line grammar is in its docs) the code that used to be
+//! written by hand in four to six places. The tables are re-exported here, so the scenario
+//! modules name them as `scenario::table::body_table` and so on.
 //!
-//! A table is a callback macro in the style of [`crate::model::tire`]'s `pac2002_table!`:
-//! `body_table! { GENERATOR [HEAD] }` calls `GENERATOR! { [HEAD] LINES }`. Each line is
-//!
-//! ```text
-//! /// Doc of the TOML field (its unit, rule and default in words; `docs/scenario.md` says the same).
-//! name: TYPE, "unit", RULE, KIND => SLOT, SWEEP;
-//! ```
-//!
-//! - `name`: the TOML key (and the Rust field of the raw and the checked struct).
-//! - `TYPE`: the value's type, one token (`f64` for every number the generators check; `u8`,
-//!   `bool`, an enum or a nested table for `by_hand` fields).
-//! - `"unit"`, `RULE`: the unit shown in sweep errors and the [`Rule`] the value must satisfy.
-//! - `KIND`: `required` (a missing value is an error), `default(EXPR)` (absent = `EXPR`),
-//!   `derived` (absent = a value computed from other fields, by hand in `vehicle.rs`, or in
-//!   `validate.rs` for the `[speed]` gains and force limit that follow the vehicle's mass; the
-//!   checked field is an `Option`), `off` (absent = 0, a feature that is off unless given: the checked
-//!   field is an `Option`, `assign` writes 0 when absent, and the `check` echo shows the field only
-//!   where the file gives it, so vehicles without the feature resolve as before), or `by_hand`
-//!   (checked and resolved by hand, at this field's place in the
-//!   message order; used for the fields that are not one number with one rule: `tires_per_side`,
-//!   `steered`, `ackermann_ratio`, `drive_share`, the spring kind and its variant fields,
-//!   `speed.mode`, `simulation.seed`, `curb.y_m` with its "≠ 0").
-//! - `SLOT`: the `Params`/`AxleParams` field the value is written to, `SLOT * FACTOR` when the word
-//!   is `FACTOR × value` (`FACTOR` one token: `0.5` for the half track from `track_m`, `DEG` =
-//!   π/180 of `fields.rs` for a `_deg`/`_dps` field, the product `f64::to_radians` computes), or
-//!   `none` (no word of its own, or a word
-//!   written by hand: `cg_x_m` shifts every axle's `x_m`, `swa_max_deg` becomes radians).
-//!   `required` and `default` fields with a slot are assigned by the generated `assign`; `derived`
-//!   and `by_hand` ones by hand.
-//! - `SWEEP`: `sweep` if a grid axis or a sampled parameter may vary it by path (the slot and the
-//!   factor then make its [`crate::scenario::fields::Field`]), else `no_sweep`.
-//!
-//! The generators:
+//! The generators (`TABLE! { GENERATOR [HEAD] }`):
 //!
 //! - [`raw_struct!`] (in `file.rs`): the serde struct, every field `Option<TYPE>` with its doc,
 //!   and `number(name)`, an `f64` field by name (the nominal values of sweep paths);
@@ -46,262 +14,23 @@
 //!   `assign` into `Params`, and `resolved` (the raw struct with the defaults filled in, for the
 //!   `check` echo and the sweep nominals);
 //! - [`field_list!`] (in `fields.rs`): the sweepable fields (name, unit, rule, slot offset, factor),
-//!   the vehicle tables' and those of `scenario_fields()`.
+//!   the vehicle tables' and those of `scenario_fields()`;
+//! - [`reference_rows!`] (in `reference.rs`, with `all_tables!`): one row per line for the
+//!   parameter reference `docs/parameters.md`.
+//!
+//! The `Params`/`AxleParams` words themselves are generated in `model::params` (`table_struct!`).
 //!
 //! The sweep nominals of a declared table's paths are its resolved values, read with `number`
 //! (`param_path.rs`): the resolved vehicle's tables, and the resolved scenario's `[initial]`,
 //! `[speed]`, `[curb]` and `[simulation]`.
 //!
-//! Not declared here yet (raw struct in `file.rs`, checks in `validate.rs`, sweep entries by hand
-//! in `scenario_fields()`, nominals read from the resolved scenario as JSON): `[road]` (a kind with
-//! its variant fields, `class` exclusive with `gd_n0_m3`, enums, a hint appended to the
-//! friction message), `[maneuver]` (per-kind fields, defaults and "not used" messages, the steering
-//! `table` rows), `[rollover]` (angle 0 = the static tip angle), `[grid]` and `[sampling]` (lists).
-//!
-//! Adding a number with a single rule to a declared table is one line here plus its
-//! `Params`/`AxleParams` field (and WGSL twin); see CONTRIBUTING.md.
-//!
-//! [`Rule`]: crate::scenario::check::Rule
+//! Adding a number with a single rule to a declared table is one line in its table; see
+//! CONTRIBUTING.md.
 
-/// The `[body]` table: the sprung body, steering and body contact.
-macro_rules! body_table {
-    ($then:ident [$($head:tt)*]) => {
-        $then! { [$($head)*]
-            /// Sprung mass, kg, > 0. Required.
-            sprung_mass_kg: f64, "kg", Rule::Positive, required => sprung_mass_kg, sweep;
-            /// Sprung CG height above the road at static equilibrium, m, > 0. Required.
-            cg_height_m: f64, "m", Rule::Positive, required => sprung_cg_height_m, sweep;
-            /// Sprung CG lateral offset, m (positive left; payload offset). Default 0.
-            cg_lateral_m: f64, "m", Rule::Any, default(0.0) => sprung_cg_lateral_m, sweep;
-            /// Longitudinal position of the sprung CG in the frame of the axles' `x_m`, m (forward
-            /// positive). Default 0 (axle positions are measured from the sprung CG).
-            // No word of its own: it shifts every axle's `x_m` (vehicle.rs; its sweep path is
-            // special-cased in param_path.rs).
-            cg_x_m: f64, "m", Rule::Any, default(0.0) => none, no_sweep;
-            /// Sprung roll inertia about its CG, kg·m², > 0. Required.
-            roll_inertia_kgm2: f64, "kg·m²", Rule::Positive, required => sprung_roll_inertia_kgm2, sweep;
-            /// Sprung pitch inertia about its CG, kg·m², > 0. Required.
-            pitch_inertia_kgm2: f64, "kg·m²", Rule::Positive, required => sprung_pitch_inertia_kgm2, sweep;
-            /// Yaw inertia of the whole vehicle about its CG, kg·m², > 0. Required.
-            yaw_inertia_kgm2: f64, "kg·m²", Rule::Positive, required => yaw_inertia_kgm2, sweep;
-            /// Steering ratio: steering-wheel angle / first-axle road-wheel angle, > 0. Required.
-            steering_ratio: f64, "-", Rule::Positive, required => steering_ratio, sweep;
-            /// Largest steering-wheel angle, deg, > 0; swa_max_deg / steering_ratio < 90°. Required.
-            // `Params::swa_max_rad` is its value in radians (vehicle.rs).
-            swa_max_deg: f64, "deg", Rule::Positive, required => none, no_sweep;
-            /// Rolling-resistance coefficient (force / vertical load), 0 ≤ · < 1. Default 0.01.
-            rolling_resistance: f64, "-", Rule::ClosedOpen(0.0, 1.0), default(defaults::ROLLING_RESISTANCE) => rolling_resistance, sweep;
-            /// Half width of the body side walls (sill corners), m, > 0. Default: the largest half track.
-            half_width_m: f64, "m", Rule::Positive, derived => body_half_width_m, sweep;
-            /// Height of the sill corners above the road at static equilibrium, m, ≥ 0. Default: the
-            /// largest wheel radius.
-            sill_height_m: f64, "m", Rule::NonNegative, derived => body_bottom_height_m, sweep;
-            /// Height of the roof / roll-cage corners above the road at static equilibrium, m,
-            /// > sill_height_m. Default: 2 × cg_height_m.
-            roof_height_m: f64, "m", Rule::Positive, derived => body_roof_height_m, sweep;
-            /// Half width of the roof / roll cage, m, > 0. Default: half_width_m.
-            roof_half_width_m: f64, "m", Rule::Positive, derived => roof_half_width_m, sweep;
-            /// Lankarani–Nikravesh stiffness of body/roll-cage ground contact, N/m^n, > 0. Default 1e6.
-            contact_stiffness: f64, "N/m^n", Rule::Positive, default(defaults::BODY_CONTACT_STIFFNESS) => body_contact_stiffness, sweep;
-            /// Lankarani–Nikravesh exponent n of body contact, > 0. Default 1.5.
-            contact_exponent: f64, "-", Rule::Positive, default(defaults::BODY_CONTACT_EXPONENT) => body_contact_exponent, sweep;
-            /// Coefficient of restitution of body contact, 0 < e ≤ 1. Default 0.3.
-            contact_restitution: f64, "-", Rule::OpenClosed(0.0, 1.0), default(defaults::BODY_CONTACT_RESTITUTION) => body_contact_restitution, sweep;
-            /// Coulomb friction coefficient of body contact, ≥ 0. Default 0.5.
-            contact_friction: f64, "-", Rule::NonNegative, default(defaults::BODY_CONTACT_FRICTION) => body_contact_friction, sweep;
-        }
-    };
-}
-pub(crate) use body_table;
-
-/// The `[[axle]]` table (per-side quantities are for one side of the axle).
-macro_rules! axle_table {
-    ($then:ident [$($head:tt)*]) => {
-        $then! { [$($head)*]
-            /// Longitudinal position, m (forward positive), in the frame of `body.cg_x_m`. Axles are listed
-            /// front to rear (strictly decreasing `x_m`). Required.
-            // The word is x_m − body.cg_x_m (vehicle.rs subtracts the CG position).
-            x_m: f64, "m", Rule::Any, required => x_m, no_sweep;
-            /// Track width (full, between the tire or dual-pair centres), m, > 0. Required.
-            track_m: f64, "m", Rule::Positive, required => half_track_m * 0.5, sweep;
-            /// Lateral distance from the centreline to each side's spring/damper, m, > 0. Default: half
-            /// the track.
-            spring_half_spacing_m: f64, "m", Rule::Positive, derived => spring_half_spacing_m, sweep;
-            /// Static loaded radius (wheel-centre height at static equilibrium), m, > 0. Required.
-            wheel_radius_m: f64, "m", Rule::Positive, required => wheel_radius_m, sweep;
-            /// Unsprung mass of the whole axle (both sides, wheels included), kg, > 0. Required.
-            unsprung_mass_kg: f64, "kg", Rule::Positive, required => unsprung_mass_kg, sweep;
-            /// Roll inertia of the unsprung axle about its own CG, kg·m², > 0. Required.
-            unsprung_roll_inertia_kgm2: f64, "kg·m²", Rule::Positive, required => unsprung_roll_inertia_kgm2, sweep;
-            /// Roll-centre height above the road, m, 0 ≤ · < body.cg_height_m. Required.
-            roll_centre_height_m: f64, "m", Rule::NonNegative, required => roll_centre_height_m, sweep;
-            /// Tires per side: 1 (single) or 2 (dual, lumped at the pair centre). Default 1.
-            // An integer with its own message (vehicle.rs).
-            tires_per_side: u8, "-", Rule::Any, by_hand => tires_per_side, no_sweep;
-            /// Vertical stiffness of one tire, N/m, > 0. Default: the tire's `VERTICAL_STIFFNESS`.
-            // By hand: "required" only when the tire gives none (vehicle.rs).
-            tire_vertical_stiffness_npm: f64, "N/m", Rule::Positive, by_hand => tire_vertical_stiffness_npm, sweep;
-            /// Vertical damping of one tire, N·s/m, ≥ 0. Default: the tire's `VERTICAL_DAMPING`.
-            tire_vertical_damping_nspm: f64, "N·s/m", Rule::NonNegative, derived => tire_vertical_damping_nspm, sweep;
-            /// Section width of one tire, m, ≥ 0: the free body's wheel lines touch the road with the
-            /// lowest point of a toroidal tire of this cross-section diameter (its shoulder when tilted).
-            /// Default 0 (a point at the tread centre).
-            tire_section_width_m: f64, "m", Rule::NonNegative, default(0.0) => tire_section_width_m, sweep;
-            /// Nominal rim radius (MF-Tyre `RIM_RADIUS`), m, 0 ≤ · and rim_radius_m +
-            /// tire_bottom_offset_m < wheel_radius_m: in the free body a wheel line bottoms on its
-            /// rim (docs/model.md §4.2). Default 0 (no bottoming).
-            rim_radius_m: f64, "m", Rule::NonNegative, off => rim_radius_m, sweep;
-            /// Rim width (MF-Tyre `RIM_WIDTH`), m, ≥ 0. Default 0.
-            rim_width_m: f64, "m", Rule::NonNegative, off => rim_width_m, sweep;
-            /// Distance to the rim at which bottoming starts (MF-Tyre `BOTTOM_OFFST`), m, ≥ 0. Default 0.
-            tire_bottom_offset_m: f64, "m", Rule::NonNegative, off => tire_bottom_offset_m, sweep;
-            /// Vertical stiffness of one bottomed tire (MF-Tyre `BOTTOM_STIFF`), N/m, ≥ 0; required > 0
-            /// with a rim. Default 0.
-            tire_bottom_stiffness_npm: f64, "N/m", Rule::NonNegative, off => tire_bottom_stiffness_npm, sweep;
-            /// Whether the axle is steered. The first axle must be. Default false.
-            steered: bool, "-", Rule::Any, by_hand => none, no_sweep;
-            /// Ackermann lever ratio L_i/L_1 (`tan δ_i = ratio·tan δ_1`), ≠ 0; only on steered axles, 1 on
-            /// the first. Default: from the geometry, L_i = x_i − (mean x of the unsteered axles).
-            // By hand: rules that depend on `steered` and the axle index, default from all axles.
-            ackermann_ratio: f64, "-", Rule::Any, by_hand => ackermann_ratio, no_sweep;
-            /// Anti-roll bar stiffness, N·m/rad, ≥ 0 (body roll relative to axle roll). Default 0.
-            arb_nmprad: f64, "N·m/rad", Rule::NonNegative, default(0.0) => arb_nmprad, sweep;
-            /// Fraction of the drive force on this axle, 0…1; all axles sum to 1. Default: equal shares
-            /// when no axle gives one, else 0.
-            // By hand: the default and the sum rule are over all axles.
-            drive_share: f64, "-", Rule::Closed(0.0, 1.0), by_hand => drive_share, no_sweep;
-            /// The lumped suspension of each side. Required.
-            // A table of its own: `suspension_table!`.
-            suspension: SuspensionFile, "-", Rule::Any, by_hand => none, no_sweep;
-        }
-    };
-}
-pub(crate) use axle_table;
-
-/// The `[axle.suspension]` table: spring, damper, Eger's exponential travel limit of one side.
-macro_rules! suspension_table {
-    ($then:ident [$($head:tt)*]) => {
-        $then! { [$($head)*]
-            /// `linear` or `gas`. Required.
-            // By hand, with the variant fields below (vehicle.rs `suspension`).
-            spring: SpringKind, "-", Rule::Any, by_hand => none, no_sweep;
-            /// Linear spring rate of one side, N/m, > 0: required for `linear`; for `gas` the base
-            /// stiffness of the travel-limit law, default the linearised rate κ·p0·A²/V0.
-            spring_rate_npm: f64, "N/m", Rule::Positive, by_hand => spring_rate_npm, sweep;
-            /// Gas spring: pressure at zero compression, Pa, > 0 (`gas`, required).
-            gas_p0_pa: f64, "Pa", Rule::Positive, by_hand => gas_p0_pa, sweep;
-            /// Gas spring: piston area, m², > 0 (`gas`, required).
-            gas_area_m2: f64, "m²", Rule::Positive, by_hand => gas_area_m2, sweep;
-            /// Gas spring: gas volume at zero compression, m³, > 0 (`gas`, required).
-            gas_volume_m3: f64, "m³", Rule::Positive, by_hand => gas_volume_m3, sweep;
-            /// Gas spring: polytropic exponent κ, 1 ≤ κ ≤ 2 (`gas`, required).
-            gas_exponent: f64, "-", Rule::Closed(1.0, 2.0), by_hand => gas_exponent, sweep;
-            /// Damper coefficient in bump (compression), N·s/m, ≥ 0. Required.
-            damper_bump_nspm: f64, "N·s/m", Rule::NonNegative, required => damper_bump_nspm, sweep;
-            /// Damper coefficient in rebound (extension), N·s/m, ≥ 0. Default: damper_bump_nspm.
-            damper_rebound_nspm: f64, "N·s/m", Rule::NonNegative, derived => damper_rebound_nspm, sweep;
-            /// Travel x0 from static beyond which Eger's exponential limit law acts, m, > 0. Required.
-            travel_limit_m: f64, "m", Rule::Positive, required => travel_limit_m, sweep;
-            /// Length x_c of the exponential stiffness growth beyond the limit, m, > 0. Required.
-            limit_stiffness_length_m: f64, "m", Rule::Positive, required => limit_stiffness_length_m, sweep;
-            /// Length x_d of the exponential damping growth beyond the limit, m, > 0. Default:
-            /// limit_stiffness_length_m.
-            limit_damping_length_m: f64, "m", Rule::Positive, derived => limit_damping_length_m, sweep;
-        }
-    };
-}
-pub(crate) use suspension_table;
-
-/// The `[initial]` table: initial conditions besides the forward speed (the grid speed).
-macro_rules! initial_table {
-    ($then:ident [$($head:tt)*]) => {
-        $then! { [$($head)*]
-            /// Lateral speed, m/s (positive left). Default 0.
-            lateral_speed_mps: f64, "m/s", crate::scenario::common::INITIAL_LATERAL_SPEED_RULE, default(0.0) => init_lateral_speed_mps, sweep;
-            /// Roll angle, deg, |·| < 90 (positive right side down): a rigid rotation about the outer tire
-            /// contact line, inner wheels lifted. Default 0.
-            roll_deg: f64, "deg", Rule::Open(-90.0, 90.0), default(0.0) => init_roll_rad * DEG, sweep;
-            /// Roll rate, deg/s. Default 0.
-            roll_rate_dps: f64, "deg/s", crate::scenario::common::INITIAL_ROLL_RATE_RULE, default(0.0) => init_roll_rate_rps * DEG, sweep;
-            /// Release height, m, ≥ 0: 0 starts on the road; > 0 releases the vehicle airborne at
-            /// `roll_deg`, with its lowest wheel contact point this high above the road and the lateral
-            /// speed (of the CG) and roll rate given (SAE J2114 dolly rollover). Default 0.
-            height_m: f64, "m", Rule::NonNegative, default(0.0) => init_height_m, sweep;
-        }
-    };
-}
-pub(crate) use initial_table;
-
-/// The `[speed]` table: speed control, a PID on `target − speed` giving the total drive force.
-macro_rules! speed_table {
-    ($then:ident [$($head:tt)*]) => {
-        $then! { [$($head)*]
-            /// `pid` or `free`. Default `pid`.
-            // An enum; validate.rs fills the default and writes its code.
-            mode: SpeedMode, "-", Rule::Any, by_hand => none, no_sweep;
-            /// Proportional gain, N/(m/s), ≥ 0. Default 3·m (m = total vehicle mass, kg).
-            // The defaults of kp, ki and force_max_n need the vehicle (validate.rs `speed`).
-            kp_nspm: f64, "N/(m/s)", Rule::NonNegative, derived => pid_kp, sweep;
-            /// Integral gain, N/m, ≥ 0. Default 0.5·kp.
-            ki_npm: f64, "N/m", Rule::NonNegative, derived => pid_ki, sweep;
-            /// Derivative gain (on the filtered error), N·s²/m, ≥ 0. Default 0.
-            kd_ns2pm: f64, "N·s²/m", Rule::NonNegative, default(defaults::PID_KD) => pid_kd, sweep;
-            /// Derivative filter time constant, s, > 0. Default 0.05.
-            filter_s: f64, "s", Rule::Positive, default(defaults::PID_FILTER_S) => pid_filter_s, sweep;
-            /// Drive/brake force limit (absolute), N, > 0. Default 0.5·m·g.
-            force_max_n: f64, "N", Rule::Positive, derived => drive_force_max_n, sweep;
-        }
-    };
-}
-pub(crate) use speed_table;
-
-/// The `[curb]` table: a lateral obstacle the sliding vehicle's wheels strike.
-macro_rules! curb_table {
-    ($then:ident [$($head:tt)*]) => {
-        $then! { [$($head)*]
-            /// Lateral position of the curb face in the initial vehicle frame, m, ≠ 0 (negative: on the
-            /// right). Must lie outside the wheels. Required.
-            // By hand: "required" and "≠ 0" at its place (validate.rs `curb`); `assign` leaves it.
-            y_m: f64, "m", Rule::Any, by_hand => curb_y_m, sweep;
-            /// Curb height, m, > 0. Required.
-            height_m: f64, "m", Rule::Positive, required => curb_height_m, sweep;
-            /// Contact stiffness K, N/m^exponent, > 0. Default 1.5e7.
-            stiffness: f64, "N/m^n", Rule::Positive, default(defaults::CURB_STIFFNESS) => curb_stiffness, sweep;
-            /// Contact exponent n, > 0. Default 1.5.
-            exponent: f64, "-", Rule::Positive, default(defaults::CURB_EXPONENT) => curb_exponent, sweep;
-            /// Coefficient of restitution e, 0 < e ≤ 1. Default 0.3.
-            restitution: f64, "-", Rule::OpenClosed(0.0, 1.0), default(defaults::CURB_RESTITUTION) => curb_restitution, sweep;
-        }
-    };
-}
-pub(crate) use curb_table;
-
-/// The `[simulation]` table: integration settings.
-macro_rules! simulation_table {
-    ($then:ident [$($head:tt)*]) => {
-        $then! { [$($head)*]
-            /// RK4 time step, s, > 0 and ≤ 0.5/ω of the stiffest wheel-hop mode. Default 0.001.
-            // The wheel-hop bound needs the vehicle (validate.rs `scenario`).
-            dt_s: f64, "s", Rule::Positive, default(defaults::DT_S) => dt_s, no_sweep;
-            /// Simulated time, s, > dt_s. Required.
-            t_end_s: f64, "s", Rule::Positive, required => t_end_s, no_sweep;
-            /// Master seed of the random numbers (road realizations, later sampling). Default 0.
-            // An integer, unchecked; validate.rs fills the default.
-            seed: u64, "-", Rule::Any, by_hand => none, no_sweep;
-            /// Gravity, m/s², > 0. Default 9.81.
-            gravity_mps2: f64, "m/s²", Rule::Positive, default(defaults::GRAVITY_MPS2) => gravity_mps2, sweep;
-            /// Longest continuation after `t_end_s` of a run not settled there, s, ≥ 0 (0: none; runs
-            /// not settled at `t_end_s` are then `undecided`). Default 10.
-            settle_max_s: f64, "s", Rule::NonNegative, default(defaults::SETTLE_MAX_S) => settle_max_s, no_sweep;
-            /// Settled: |body roll rate| below this, deg/s, > 0. Default 5.
-            settle_roll_rate_dps: f64, "deg/s", Rule::Positive, default(defaults::SETTLE_ROLL_RATE_DPS) => settle_roll_rate_rps * DEG, no_sweep;
-            /// Settled: calm (road contact, inside the stability boundary, |roll rate| below the level)
-            /// for this long without a break, s, ≥ 0. Default 0.5.
-            settle_hold_s: f64, "s", Rule::NonNegative, default(defaults::SETTLE_HOLD_S) => settle_hold_s, no_sweep;
-        }
-    };
-}
-pub(crate) use simulation_table;
+pub(crate) use crate::model::param_tables::{
+    axle_table, body_table, curb_table, initial_table, simulation_table, speed_table,
+    suspension_table,
+};
 
 // ---------------------------------------------------------------------------------------------
 // Generators
@@ -311,7 +40,7 @@ pub(crate) use simulation_table;
 /// `Option<TYPE>` with the line's doc.
 macro_rules! raw_struct {
     ([$(#[$m:meta])* struct $raw:ident]
-     $( $(#[doc = $doc:literal])* $name:ident : $ty:tt, $unit:literal, $rule:expr,
+     $( $(#[doc = $doc:literal])* $(#[word = $w:literal])* $name:ident : $ty:tt, $unit:literal, $rule:expr,
         $kind:ident $(($dflt:expr))? => $slot:ident $(* $a:tt)?, $sweep:ident; )*) => {
         $(#[$m])*
         pub struct $raw {
@@ -337,7 +66,7 @@ pub(crate) use raw_struct;
 /// `check`, `assign` and `resolved` (see the module docs). Needs `Ck` and `Rule` in scope.
 macro_rules! checked_struct {
     ([$(#[$m:meta])* struct $checked:ident: $raw:ident => $params:ty;]
-     $( $(#[doc = $doc:literal])* $name:ident : $ty:tt, $unit:literal, $rule:expr,
+     $( $(#[doc = $doc:literal])* $(#[word = $w:literal])* $name:ident : $ty:tt, $unit:literal, $rule:expr,
         $kind:ident $(($dflt:expr))? => $slot:ident $(* $a:tt)?, $sweep:ident; )*) => {
         $(#[$m])*
         pub(crate) struct $checked {
@@ -393,7 +122,7 @@ pub(crate) use checked_struct;
 /// fields. Needs `Field`, `Rule` and `offset_of` in scope.
 macro_rules! field_list {
     ([fn $f:ident -> $params:ty;]
-     $( $(#[doc = $doc:literal])* $name:ident : $ty:tt, $unit:literal, $rule:expr,
+     $( $(#[doc = $doc:literal])* $(#[word = $w:literal])* $name:ident : $ty:tt, $unit:literal, $rule:expr,
         $kind:ident $(($dflt:expr))? => $slot:ident $(* $a:tt)?, $sweep:ident; )*) => {
         pub(crate) fn $f() -> Vec<Field> {
             #[allow(unused_mut)]

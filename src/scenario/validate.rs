@@ -18,6 +18,7 @@ use crate::model::road::{
     ISO_WAVINESS,
 };
 use crate::scenario::check::{Ck, Rule};
+use crate::scenario::common::{INITIAL_LATERAL_SPEED_RULE, INITIAL_ROLL_RATE_RULE};
 use crate::scenario::error::ScenarioError;
 use crate::scenario::fields::DEG;
 use crate::scenario::file::{
