@@ -87,6 +87,7 @@ macro_rules! body_table {
             /// positive). Default 0 (axle positions are measured from the sprung CG).
             // No word of its own: it shifts every axle's `x_m` (vehicle.rs; its sweep path is
             // special-cased in param_path.rs).
+            #[word = " Shifts every axle's `AxleParams.x_m` (written by hand)."]
             cg_x_m: f64, "m", Rule::Any, default(0.0) => none, no_sweep;
             /// Sprung roll inertia about its CG, kg·m², > 0. Required.
             roll_inertia_kgm2: f64, "kg·m²", Rule::Positive, required => sprung_roll_inertia_kgm2, sweep;
@@ -97,7 +98,7 @@ macro_rules! body_table {
             /// Steering ratio: steering-wheel angle / first-axle road-wheel angle, > 0. Required.
             steering_ratio: f64, "-", Rule::Positive, required => steering_ratio, sweep;
             /// Largest steering-wheel angle, deg, > 0; swa_max_deg / steering_ratio < 90°. Required.
-            // `Params::swa_max_rad` is its value in radians (vehicle.rs).
+            #[word = " `Params.swa_max_rad`, its value in radians (written by hand)."]
             swa_max_deg: f64, "deg", Rule::Positive, required => none, no_sweep;
             /// Rolling-resistance coefficient (force / vertical load), 0 ≤ · < 1. Default 0.01.
             rolling_resistance: f64, "-", Rule::ClosedOpen(0.0, 1.0), default(defaults::ROLLING_RESISTANCE) => rolling_resistance, sweep;

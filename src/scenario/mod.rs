@@ -15,6 +15,8 @@ mod fields;
 pub mod file;
 mod overflow;
 pub mod param_path;
+#[cfg(test)]
+mod reference;
 mod run_rules;
 pub mod stiffness;
 pub mod sweep_spec;

@@ -47,6 +47,13 @@ macro_rules! raw_struct {
             $( $(#[doc = $doc])* pub $name: Option<$ty>, )*
         }
 
+        impl Default for $raw {
+            /// Every field absent.
+            fn default() -> Self {
+                $raw { $( $name: None, )* }
+            }
+        }
+
         impl $raw {
             /// The value of the `f64` field `name` (`None`: not set, or not an `f64` field):
             /// the nominal of a sweep path, read from the resolved table.
@@ -133,6 +140,32 @@ macro_rules! field_list {
     };
 }
 pub(crate) use field_list;
+
+/// `TABLE! { reference_rows [] }`: the table's lines as a `Vec<RefRow>`, for the parameter
+/// reference (`scenario::reference`). Needs `RefRow`, `Rule`, `defaults` and the rule constants
+/// of the lines in scope.
+#[cfg(test)]
+macro_rules! reference_rows {
+    ([]
+     $( $(#[doc = $doc:literal])* $(#[word = $w:literal])* $name:ident : $ty:tt, $unit:literal, $rule:expr,
+        $kind:ident $(($dflt:expr))? => $slot:ident $(* $a:tt)?, $sweep:ident; )*) => {
+        vec![ $( RefRow {
+            name: stringify!($name),
+            ty: stringify!($ty),
+            unit: $unit,
+            rule: $rule,
+            kind: stringify!($kind),
+            default: None $(.or(Some($dflt)))?,
+            slot: stringify!($slot),
+            factor: stringify!($($a)?),
+            sweep: stringify!($sweep) == "sweep",
+            doc: &[$($doc),*],
+            word_doc: &[$($w),*],
+        }, )* ]
+    };
+}
+#[cfg(test)]
+pub(crate) use reference_rows;
 
 // Per-line helpers of the generators.
 
@@ -273,22 +306,13 @@ mod tests {
         BodyFile {
             sprung_mass_kg: Some(1200.0),
             cg_height_m: Some(0.6),
-            cg_lateral_m: None,
-            cg_x_m: None,
             roll_inertia_kgm2: Some(400.0),
             pitch_inertia_kgm2: Some(1400.0),
             yaw_inertia_kgm2: Some(1600.0),
             steering_ratio: Some(16.0),
             swa_max_deg: Some(540.0),
-            rolling_resistance: None,
-            half_width_m: None,
             sill_height_m: Some(0.25),
-            roof_height_m: None,
-            roof_half_width_m: None,
-            contact_stiffness: None,
-            contact_exponent: None,
-            contact_restitution: None,
-            contact_friction: None,
+            ..Default::default()
         }
     }
 
@@ -346,25 +370,9 @@ mod tests {
     fn number_reads_only_f64_fields() {
         let a = AxleFile {
             x_m: Some(1.2),
-            track_m: None,
-            spring_half_spacing_m: None,
-            wheel_radius_m: None,
-            unsprung_mass_kg: None,
-            unsprung_roll_inertia_kgm2: None,
-            roll_centre_height_m: None,
             tires_per_side: Some(2),
-            tire_vertical_stiffness_npm: None,
-            tire_vertical_damping_nspm: None,
-            tire_section_width_m: None,
-            rim_radius_m: None,
-            rim_width_m: None,
-            tire_bottom_offset_m: None,
-            tire_bottom_stiffness_npm: None,
             steered: Some(true),
-            ackermann_ratio: None,
-            arb_nmprad: None,
-            drive_share: None,
-            suspension: None,
+            ..Default::default()
         };
         assert_eq!(a.number("x_m"), Some(1.2));
         assert_eq!(a.number("tires_per_side"), None);

@@ -752,14 +752,7 @@ fn speed(
     mass: Option<f64>,
     g: Option<f64>,
 ) -> Option<SpeedOut> {
-    let empty = SpeedFile {
-        mode: None,
-        kp_nspm: None,
-        ki_npm: None,
-        kd_ns2pm: None,
-        filter_s: None,
-        force_max_n: None,
-    };
+    let empty = SpeedFile::default();
     let s = s.unwrap_or(&empty);
     let mut table = Speed::check(s, ck, &|n| format!("speed.{n}"), &mut |_, _| {}).ok()?;
     // The defaults that depend on the vehicle's mass and the gravity.
@@ -785,12 +778,7 @@ initial_table! { checked_struct [
 ] }
 
 fn initial(i: Option<&InitialFile>, ck: &mut Ck) -> Option<Initial> {
-    let empty = InitialFile {
-        lateral_speed_mps: None,
-        roll_deg: None,
-        roll_rate_dps: None,
-        height_m: None,
-    };
+    let empty = InitialFile::default();
     let i = i.unwrap_or(&empty);
     Initial::check(i, ck, &|n| format!("initial.{n}"), &mut |_, _| {}).ok()
 }
