@@ -41,7 +41,8 @@
 //!   is `FACTOR × value` (`FACTOR` one token: `0.5` for the half track from `track_m`, `DEG` =
 //!   π/180 of `fields.rs` for a `_deg`/`_dps` field, the product `f64::to_radians` computes), or
 //!   `none` (no word of its own, or a word declared and written by hand: `cg_x_m` shifts every
-//!   axle's `x_m`, `swa_max_deg` becomes `swa_max_rad`).
+//!   axle's `x_m`, `swa_max_deg` becomes `swa_max_rad`; the line's `#[word]` says which, for the
+//!   parameter reference).
 //!   `required` and `default` fields with a slot are assigned by the generated `assign`; `derived`
 //!   and `by_hand` ones by hand.
 //! - `SWEEP`: `sweep` if a grid axis or a sampled parameter may vary it by path (the slot and the

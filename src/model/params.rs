@@ -2,10 +2,11 @@
 //! (mirrored in WGSL) by the GPU path.
 //!
 //! Every field is the generic real `R` (counts and flags too, stored as small exact integers), so the
-//! struct has no padding and the same layout serves `f32` (GPU) and `f64` (reference). The scenario
-//! layer fills the user-facing fields; [`Params::finalize`] fills the derived ones (static loads,
-//! preloads, roll-axis height, rigid-body properties for the lifted phase), so nothing in the
-//! integrator recomputes them.
+//! struct has no padding and the same layout serves `f32` (GPU) and `f64` (reference). The
+//! user-facing fields are declared by the lines of the parameter tables
+//! ([`crate::model::param_tables`], collected by `table_struct!`) and filled by the scenario
+//! layer; [`Params::finalize`] fills the derived ones (static loads, preloads, roll-axis height,
+//! rigid-body properties for the lifted phase), so nothing in the integrator recomputes them.
 //!
 //! Frames and signs follow ISO 8855: x forward, y left, z up, roll positive right side down.
 
@@ -237,7 +238,8 @@ pub struct BodyPoint<R> {
 
 table_struct! {
 /// All parameters of one vehicle run (vehicle, maneuver, speed control, initial state, contacts,
-/// integration). See `docs/scenario.md` for the user-facing names and defaults.
+/// integration). See `docs/parameters.md` and `docs/scenario.md` for the user-facing names and
+/// defaults.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Params<R> {
