@@ -17,6 +17,8 @@ pub(crate) const INITIAL_LATERAL_SPEED_RULE: Rule =
     Rule::Closed(-MAX_INITIAL_SPEED_MPS, MAX_INITIAL_SPEED_MPS);
 /// `initial.roll_rate_dps`: within ±5000 °/s (≈ 87 rad/s, under half the sanity bound on rates).
 pub(crate) const INITIAL_ROLL_RATE_RULE: Rule = Rule::Closed(-5000.0, 5000.0);
+/// `rollover.angle_deg` when not 0 (0 selects the static tip angle).
+pub(crate) const ROLLOVER_ANGLE_RULE: Rule = Rule::OpenClosed(0.0, 180.0);
 
 /// Most time steps a run may have.
 pub const MAX_STEPS: f64 = 1e9;

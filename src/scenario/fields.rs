@@ -9,8 +9,8 @@ use std::mem::{offset_of, size_of};
 use crate::model::params::{AxleParams, Params};
 use crate::scenario::check::Rule;
 use crate::scenario::table::{
-    axle_table, body_table, curb_table, field_list, initial_table, simulation_table, speed_table,
-    suspension_table,
+    axle_table, body_table, curb_table, field_list, initial_table, maneuver_table, road_table,
+    simulation_table, speed_table, suspension_table,
 };
 
 /// Bytes of one `Params<f64>` word.
@@ -29,17 +29,13 @@ pub(crate) struct Field {
 /// Degrees to radians: the factor of the `_deg`/`_dps` fields' words (the same product as `f64::to_radians`).
 pub(crate) const DEG: f64 = PI / 180.0;
 
-macro_rules! fields {
-    ($ty:ty; $( $name:literal => $field:ident, $unit:literal, $rule:expr, $a:expr; )*) => {
-        vec![ $( Field { name: $name, unit: $unit, rule: $rule, offset: offset_of!($ty, $field), a: $a }, )* ]
-    };
-}
-
 // The vehicle tables' sweepable fields, from their declarations in `scenario::table`.
 body_table! { field_list [fn body_fields -> Params<f64>;] }
 axle_table! { field_list [fn axle_fields -> AxleParams<f64>;] }
 suspension_table! { field_list [fn suspension_fields -> AxleParams<f64>;] }
-// The scenario tables declared in `scenario::table` (`road` and `maneuver` are below).
+// The scenario tables' (`[rollover]` has none that may vary).
+road_table! { field_list [fn road_fields -> Params<f64>;] }
+maneuver_table! { field_list [fn maneuver_fields -> Params<f64>;] }
 initial_table! { field_list [fn initial_fields -> Params<f64>;] }
 curb_table! { field_list [fn curb_fields -> Params<f64>;] }
 simulation_table! { field_list [fn simulation_fields -> Params<f64>;] }
@@ -48,24 +44,10 @@ speed_table! { field_list [fn speed_fields -> Params<f64>;] }
 /// Scenario-level tables (not the vehicle): `(table, fields)`.
 pub(crate) fn scenario_fields() -> Vec<(&'static str, Vec<Field>)> {
     vec![
-        (
-            "road",
-            fields! { Params<f64>;
-                "friction_scale" => road_friction_scale, "-", Rule::Positive, 1.0;
-            },
-        ),
+        ("road", road_fields()),
         ("initial", initial_fields()),
         ("speed", speed_fields()),
-        (
-            "maneuver",
-            fields! { Params<f64>;
-                "start_s" => steer_start_s, "s", Rule::NonNegative, 1.0;
-                "rate_dps" => steer_rate_rps, "deg/s", Rule::Positive, DEG;
-                "frequency_hz" => sine_frequency_hz, "Hz", Rule::Positive, 1.0;
-                "dwell_s" => dwell_s, "s", Rule::NonNegative, 1.0;
-                "reversal_roll_rate_dps" => fishhook_reversal_roll_rate_rps, "deg/s", Rule::Positive, DEG;
-            },
-        ),
+        ("maneuver", maneuver_fields()),
         ("curb", curb_fields()),
         ("simulation", simulation_fields()),
     ]

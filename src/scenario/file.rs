@@ -22,8 +22,8 @@ use serde::{Deserialize, Serialize};
 use crate::model::road::RoadClass;
 use crate::model::tire::{pac2002_table, TireCoeffs};
 use crate::scenario::table::{
-    axle_table, body_table, curb_table, initial_table, raw_struct, simulation_table, speed_table,
-    suspension_table,
+    axle_table, body_table, curb_table, initial_table, maneuver_table, raw_struct, road_table,
+    rollover_table, simulation_table, speed_table, suspension_table,
 };
 
 /// Default values of optional fields (documented on each field and in `docs/scenario.md`).
@@ -369,32 +369,16 @@ impl ManeuverKind {
     }
 }
 
-/// The steering input. Fields not used by the chosen `kind` are refused.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ManeuverFile {
-    /// `ramp_hold`, `j_turn`, `fishhook`, `sine_dwell`, `table` or `none`. Required.
-    pub kind: Option<ManeuverKind>,
-    /// Time the steering input starts, s, ≥ 0 (not for `table`, `none`). Default 1.0.
-    pub start_s: Option<f64>,
-    /// Steering-wheel rate, deg/s, > 0 (`ramp_hold`, `j_turn`, `fishhook`). Default: J-turn 1000,
-    /// fishhook 720; `ramp_hold` needs `rate_dps` or `ramp_time_s`.
-    pub rate_dps: Option<f64>,
-    /// Ramp duration, s, > 0 (`ramp_hold`, `j_turn`): the rate is |amplitude| / `ramp_time_s`, so
-    /// every cell ramps over the same time. Exclusive with `rate_dps`.
-    pub ramp_time_s: Option<f64>,
-    /// Sine-with-dwell frequency, Hz, > 0 (`sine_dwell`). Default 0.7.
-    pub frequency_hz: Option<f64>,
-    /// Hold time, s, ≥ 0: sine-with-dwell dwell (default 0.5) or fishhook counter-steer hold
-    /// (default 3.0).
-    pub dwell_s: Option<f64>,
-    /// Fishhook: roll rate, deg/s, > 0, under which the reversal starts once the first steer is
-    /// held. Default 1.5.
-    pub reversal_roll_rate_dps: Option<f64>,
-    /// `table`: rows `[t_s, swa_deg]`, 2 to 16 rows, times ≥ 0 and strictly increasing, angles
-    /// within the vehicle's `swa_max_deg`. Required for `table`.
-    pub table: Option<Vec<Vec<f64>>>,
-}
+/// The rows of a steering `table`: `[t_s, swa_deg]` each.
+pub type SteeringRows = Vec<Vec<f64>>;
+
+// Its fields are declared once, in `scenario::table`.
+maneuver_table! { raw_struct [
+    /// The steering input. Fields not used by the chosen `kind` are refused.
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct ManeuverFile
+] }
 
 /// Speed control modes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -455,50 +439,21 @@ pub enum AmplitudesKind {
     Deterministic,
 }
 
-/// The road under the tires.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RoadFile {
-    /// `flat` or `iso8608`. Default `flat`.
-    pub kind: Option<RoadKind>,
-    /// ISO 8608 class `A`…`H` (`iso8608`; exclusive with `gd_n0_m3`). Default `C`.
-    pub class: Option<RoadClass>,
-    /// Displacement PSD at n0 = 0.1 cycles/m, m³, ≥ 0 (`iso8608`; exclusive with `class`).
-    pub gd_n0_m3: Option<f64>,
-    /// PSD slope w, > 0 (`iso8608`). Default 2.
-    pub waviness: Option<f64>,
-    /// Road period, m, > 0 (`iso8608`; a longer run wraps). Default 409.6.
-    pub length_m: Option<f64>,
-    /// Grid spacing, m, > 0 (`iso8608`). Default 0.1.
-    pub dx_m: Option<f64>,
-    /// Lowest spatial frequency with roughness, cycles/m (`iso8608`). Default 0.011.
-    pub n_min_cycles_per_m: Option<f64>,
-    /// Highest spatial frequency with roughness, cycles/m, ≤ 1/(2·dx) (`iso8608`). Default 2.83.
-    pub n_max_cycles_per_m: Option<f64>,
-    /// `independent`, `identical` or `coherent` (`iso8608`). Default `independent`.
-    pub coherence: Option<CoherenceKind>,
-    /// Track distance of `coherent` tracks, m, > 0. Default: the vehicle's load-weighted track.
-    pub coherence_track_m: Option<f64>,
-    /// `random` or `deterministic` (`iso8608`). Default `random`.
-    pub amplitudes: Option<AmplitudesKind>,
-    /// Road friction scaling μ_road / μ_tire applied to the tire's friction, > 0. Default 1.
-    pub friction_scale: Option<f64>,
-}
+// Its fields are declared once, in `scenario::table`.
+road_table! { raw_struct [
+    /// The road under the tires.
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct RoadFile
+] }
 
-/// When a run counts as rolled over (docs/model.md §1.3: the followed rollover phase).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RolloverFile {
-    /// Rollover roll angle, deg, 0 < · ≤ 180; 0 selects the vehicle's static tip angle
-    /// atan(T/(2h)). Default 0.
-    pub angle_deg: Option<f64>,
-    /// Follow the rollover with the free-body contact model (quarter turns counted) instead of
-    /// freezing the run. Default false.
-    pub follow: Option<bool>,
-    /// Time-to-rollover warning level, s, > 0: a run's TTR warning (`runs.csv` `ttr_lead_s`) is
-    /// the first time its predicted time to rollover falls below it. Default 1.
-    pub ttr_warning_s: Option<f64>,
-}
+// Its fields are declared once, in `scenario::table`.
+rollover_table! { raw_struct [
+    /// When a run counts as rolled over (docs/model.md §1.3: the followed rollover phase).
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct RolloverFile
+] }
 
 // Its fields are declared once, in `scenario::table`.
 curb_table! { raw_struct [

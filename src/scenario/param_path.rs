@@ -17,8 +17,6 @@
 
 use std::mem::offset_of;
 
-use serde_json::Value;
-
 use crate::model::params::{spring_kind, AxleParams, Params};
 use crate::model::tire::TIRE_COEFFS;
 use crate::scenario::check::Rule;
@@ -153,14 +151,13 @@ pub fn known_paths() -> Vec<String> {
 }
 
 /// What a path resolves against: the finalized template, the resolved vehicle (the nominals of
-/// `body.`, `axle[i].` and `tire.` paths, read from its typed tables), the resolved scenario
-/// (typed: the nominals of the `initial.`, `speed.`, `curb.` and `simulation.` paths; as JSON:
-/// those of `road.` and `maneuver.`) and the road's nominal `Gd(n0)`.
+/// `body.`, `axle[i].` and `tire.` paths, read from its typed tables), the resolved scenario (the
+/// nominals of the `road.`, `initial.`, `speed.`, `maneuver.`, `curb.` and `simulation.` paths,
+/// read from its typed tables) and the road's nominal `Gd(n0)`.
 pub(crate) struct Context<'a> {
     pub(crate) template: &'a Params<f64>,
     pub(crate) vehicle: &'a VehicleFile,
-    pub(crate) resolved: &'a Value,
-    /// The resolved scenario: the nominals of the tables declared in `scenario::table`.
+    /// The resolved scenario: the nominals of the scenario tables.
     pub(crate) scenario: &'a ScenarioFile,
     pub(crate) road_gd_n0_m3: Option<f64>,
 }
@@ -410,25 +407,23 @@ pub(crate) fn resolve(path: &str, cx: &Context) -> Result<ParamTarget, PathError
                     &format!("{table} fields that can vary: {}{extra}", names(fs)),
                 )
             })?;
-            // The declared tables' nominals from their typed resolved values, the others' from JSON.
+            // The nominal: the table's resolved value (`None`: the table is absent, or does
+            // not use the field).
             let sc = cx.scenario;
-            let typed = match table {
-                "initial" => Some(sc.initial.as_ref().and_then(|t| t.number(f.name))),
-                "curb" => Some(sc.curb.as_ref().and_then(|t| t.number(f.name))),
-                "simulation" => Some(sc.simulation.as_ref().and_then(|t| t.number(f.name))),
-                "speed" => Some(sc.speed.as_ref().and_then(|t| t.number(f.name))),
+            let nominal = match table {
+                "road" => sc.road.as_ref().and_then(|t| t.number(f.name)),
+                "initial" => sc.initial.as_ref().and_then(|t| t.number(f.name)),
+                "speed" => sc.speed.as_ref().and_then(|t| t.number(f.name)),
+                "maneuver" => sc.maneuver.as_ref().and_then(|t| t.number(f.name)),
+                "curb" => sc.curb.as_ref().and_then(|t| t.number(f.name)),
+                "simulation" => sc.simulation.as_ref().and_then(|t| t.number(f.name)),
                 _ => None,
             };
-            let v = &cx.resolved[table][f.name];
-            if typed.map_or(v.is_null(), |t| t.is_none()) {
+            let Some(nominal) = nominal else {
                 return Err(PathError::NotInTable {
                     path: path.to_string(),
                     table: table.to_string(),
                 });
-            }
-            let nominal = match typed {
-                Some(t) => set(t, path)?,
-                None => number(v, path)?,
             };
             Ok(single(path, f, f.offset, nominal))
         }
@@ -469,10 +464,6 @@ fn unknown(path: &str, hint: &str) -> PathError {
         path: path.to_string(),
         hint: hint.to_string(),
     }
-}
-
-fn number(v: &Value, label: &str) -> Result<f64, PathError> {
-    set(v.as_f64(), label)
 }
 
 /// A nominal value from a typed table, or why there is none.

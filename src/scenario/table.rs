@@ -1,7 +1,7 @@
 //! The parameter tables: every `[body]`, `[[axle]]` and `[axle.suspension]` field of a vehicle and
-//! every `[initial]`, `[speed]`, `[curb]` and `[simulation]` field of a scenario declared once, as
-//! one line, and the generators that turn a table into the code that used to be written by hand in
-//! four to six places.
+//! every `[initial]`, `[speed]`, `[maneuver]`, `[road]`, `[rollover]`, `[curb]` and `[simulation]`
+//! field of a scenario declared once, as one line, and the generators that turn a table into the
+//! code that used to be written by hand in four to six places.
 //!
 //! A table is a callback macro in the style of [`crate::model::tire`]'s `pac2002_table!`:
 //! `body_table! { GENERATOR [HEAD] }` calls `GENERATOR! { [HEAD] LINES }`. Each line is
@@ -13,18 +13,19 @@
 //!
 //! - `name`: the TOML key (and the Rust field of the raw and the checked struct).
 //! - `TYPE`: the value's type, one token (`f64` for every number the generators check; `u8`,
-//!   `bool`, an enum or a nested table for `by_hand` fields).
+//!   `bool`, an enum, a nested table or `SteeringRows` for `by_hand` fields).
 //! - `"unit"`, `RULE`: the unit shown in sweep errors and the [`Rule`] the value must satisfy.
 //! - `KIND`: `required` (a missing value is an error), `default(EXPR)` (absent = `EXPR`),
 //!   `derived` (absent = a value computed from other fields, by hand in `vehicle.rs`, or in
 //!   `validate.rs` for the `[speed]` gains and force limit that follow the vehicle's mass; the
 //!   checked field is an `Option`), `off` (absent = 0, a feature that is off unless given: the checked
 //!   field is an `Option`, `assign` writes 0 when absent, and the `check` echo shows the field only
-//!   where the file gives it, so vehicles without the feature resolve as before), or `by_hand`
+//!   where the file gives it, so vehicles without the feature resolve as before), `by_hand`
 //!   (checked and resolved by hand, at this field's place in the
 //!   message order; used for the fields that are not one number with one rule: `tires_per_side`,
 //!   `steered`, `ackermann_ratio`, `drive_share`, the spring kind and its variant fields,
-//!   `speed.mode`, `simulation.seed`, `curb.y_m` with its "≠ 0").
+//!   `speed.mode`, `simulation.seed`, `curb.y_m` with its "≠ 0", the `kind`s, `road.friction_scale`,
+//!   `rollover.angle_deg` and `rollover.follow`), or `by_kind(|k| …)` in a table with kinds (below).
 //! - `SLOT`: the `Params`/`AxleParams` field the value is written to, `SLOT * FACTOR` when the word
 //!   is `FACTOR × value` (`FACTOR` one token: `0.5` for the half track from `track_m`, `DEG` =
 //!   π/180 of `fields.rs` for a `_deg`/`_dps` field, the product `f64::to_radians` computes), or
@@ -45,23 +46,48 @@
 //!   in declaration order, with a hook that runs the `by_hand` checks at their place), its
 //!   `assign` into `Params`, and `resolved` (the raw struct with the defaults filled in, for the
 //!   `check` echo and the sweep nominals);
+//! - [`kinded_struct!`] (in `validate.rs`): the same for a table with kinds;
 //! - [`field_list!`] (in `fields.rs`): the sweepable fields (name, unit, rule, slot offset, factor),
 //!   the vehicle tables' and those of `scenario_fields()`.
 //!
-//! The sweep nominals of a declared table's paths are its resolved values, read with `number`
-//! (`param_path.rs`): the resolved vehicle's tables, and the resolved scenario's `[initial]`,
-//! `[speed]`, `[curb]` and `[simulation]`.
+//! The sweep nominals of a table's paths are its resolved values, read with `number`
+//! (`param_path.rs`): the resolved vehicle's tables, and the resolved scenario's.
 //!
-//! Not declared here yet (raw struct in `file.rs`, checks in `validate.rs`, sweep entries by hand
-//! in `scenario_fields()`, nominals read from the resolved scenario as JSON): `[road]` (a kind with
-//! its variant fields, `class` exclusive with `gd_n0_m3`, enums, a hint appended to the
-//! friction message), `[maneuver]` (per-kind fields, defaults and "not used" messages, the steering
-//! `table` rows), `[rollover]` (angle 0 = the static tip angle), `[grid]` and `[sampling]` (lists).
+//! # Tables with kinds
 //!
-//! Adding a number with a single rule to a declared table is one line here plus its
+//! In `[maneuver]` and `[road]` a `kind` (by hand, before the table: every other field depends on
+//! it) decides which fields are used and their defaults. Such a line's `KIND` is
+//! `by_kind(|k| match k { … })`, a closure from the kind to a [`Use`]: `Unused` (a value given is
+//! refused: "not used by maneuver kind "…"; remove it"; the checked field is `None`, the word 0),
+//! `Default(x)` (a number: absent = `x`, checked against the line's rule) or `Hand` (checked by
+//! the hook at its place). [`kinded_struct!`] checks the refused fields first, then the used ones
+//! in declaration order, calling the hook after each (with the checked struct so far) for the
+//! `Hand` fields and the rules across fields: `maneuver.start_s` before `t_end_s`, `rate_dps`
+//! exclusive with `ramp_time_s` (j-turn default 1000, ramp-hold requires one), the steering
+//! `table` rows, `road.class` exclusive with `gd_n0_m3`, the enums' defaults, and
+//! `coherence_track_m`, used only with `coherence = "coherent"` (a kind within the kind).
+//!
+//! What is not one line, and why:
+//!
+//! - `road.friction_scale` is a line (`by_hand`), but it is checked before the kind's fields, so
+//!   its message comes first as it always has, and its message gets a hint appended.
+//! - The `[road]` spec fields are not `Params` words (slot `none`): they make the road spec
+//!   (`model::road::RoadSpec`), validated once the vehicle's track is known and resolved from it.
+//! - `rollover.angle_deg`: 0 (the default, the static tip angle) is allowed besides the rule's
+//!   range (0, 180], which no [`Rule`] says in its message: `by_hand`.
+//! - `[grid]` and `[sampling]` (`file.rs`, checked in `validate.rs` and `sweep_spec.rs`) are not
+//!   tables in this form: they hold no `Params` words and no sweep paths. The grid's values are
+//!   lists (or ranges) that make the cells; `[[grid.axis]]` and `[[sampling.param]]` name their
+//!   parameter by path and take their rules and units from it. A `[[sampling.param]]`'s `dist`
+//!   picks its numbers as a kind does, but those checks follow the check of its `param` path and
+//!   come before that of its column `name`, so a `kinded_struct!` (refused fields first) would
+//!   reorder the messages; it stays by hand (`sweep_spec.rs` `distribution`).
+//!
+//! Adding a number with a single rule to a table is one line here plus its
 //! `Params`/`AxleParams` field (and WGSL twin); see CONTRIBUTING.md.
 //!
 //! [`Rule`]: crate::scenario::check::Rule
+//! [`Use`]: crate::scenario::table::Use
 
 /// The `[body]` table: the sprung body, steering and body contact.
 macro_rules! body_table {
@@ -691,5 +717,515 @@ mod tests {
         for x in [0.0, 1.0, -37.5, 89.999, 1.5, 5.0, 1000.0] {
             assert_eq!((DEG * x).to_bits(), x.to_radians().to_bits());
         }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tables with kinds: `[maneuver]`, `[road]`; and `[rollover]`
+// ---------------------------------------------------------------------------------------------
+
+/// How one kind of a table with kinds (`[maneuver]`'s `kind`, `[road]`'s `kind`) uses a field:
+/// the value of a line's `by_kind(|k| …)` column for kind `k`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Use {
+    /// Not used: a value given is refused (`not used by … kind "…"; remove it`), the checked
+    /// field is `None` and its word 0.
+    Unused,
+    /// Used; absent = this value; checked against the line's rule (numbers only).
+    Default(f64),
+    /// Used; checked by the hook at the field's place.
+    Hand,
+}
+
+/// The `[maneuver]` table: the steering input. Its fields depend on the `kind`.
+macro_rules! maneuver_table {
+    ($then:ident [$($head:tt)*]) => {
+        $then! { [$($head)*]
+            /// `ramp_hold`, `j_turn`, `fishhook`, `sine_dwell`, `table` or `none`. Required.
+            // By hand before the table: every other field depends on it, and its absence has
+            // its own messages (validate.rs `scenario`); the word is the kind's code.
+            kind: ManeuverKind, "-", Rule::Any, by_hand => maneuver_kind, no_sweep;
+            /// Time the steering input starts, s, ≥ 0 (not for `table`, `none`). Default 1.0.
+            // The hook adds: before the end of the simulation.
+            start_s: f64, "s", Rule::NonNegative, by_kind(|k| match k {
+                ManeuverKind::Table | ManeuverKind::None => Use::Unused,
+                _ => Use::Default(defaults::STEER_START_S),
+            }) => steer_start_s, sweep;
+            /// Steering-wheel rate, deg/s, > 0 (`ramp_hold`, `j_turn`, `fishhook`). Default: J-turn 1000,
+            /// fishhook 720; `ramp_hold` needs `rate_dps` or `ramp_time_s`.
+            // By hand for ramp_hold and j_turn: exclusive with ramp_time_s (word 0 with it).
+            rate_dps: f64, "deg/s", Rule::Positive, by_kind(|k| match k {
+                ManeuverKind::RampHold | ManeuverKind::JTurn => Use::Hand,
+                ManeuverKind::Fishhook => Use::Default(defaults::FISHHOOK_RATE_DPS),
+                _ => Use::Unused,
+            }) => steer_rate_rps * DEG, sweep;
+            /// Ramp duration, s, > 0 (`ramp_hold`, `j_turn`): the rate is |amplitude| / `ramp_time_s`, so
+            /// every cell ramps over the same time. Exclusive with `rate_dps`.
+            // Checked with rate_dps, at its place; no word (the rate of each cell follows from it).
+            ramp_time_s: f64, "s", Rule::Positive, by_kind(|k| match k {
+                ManeuverKind::RampHold | ManeuverKind::JTurn => Use::Hand,
+                _ => Use::Unused,
+            }) => none, no_sweep;
+            /// Sine-with-dwell frequency, Hz, > 0 (`sine_dwell`). Default 0.7.
+            frequency_hz: f64, "Hz", Rule::Positive, by_kind(|k| match k {
+                ManeuverKind::SineDwell => Use::Default(defaults::SINE_FREQUENCY_HZ),
+                _ => Use::Unused,
+            }) => sine_frequency_hz, sweep;
+            /// Hold time, s, ≥ 0: sine-with-dwell dwell (default 0.5) or fishhook counter-steer hold
+            /// (default 3.0).
+            dwell_s: f64, "s", Rule::NonNegative, by_kind(|k| match k {
+                ManeuverKind::SineDwell => Use::Default(defaults::SINE_DWELL_S),
+                ManeuverKind::Fishhook => Use::Default(defaults::FISHHOOK_DWELL_S),
+                _ => Use::Unused,
+            }) => dwell_s, sweep;
+            /// Fishhook: roll rate, deg/s, > 0, under which the reversal starts once the first steer is
+            /// held. Default 1.5.
+            reversal_roll_rate_dps: f64, "deg/s", Rule::Positive, by_kind(|k| match k {
+                ManeuverKind::Fishhook => Use::Default(defaults::FISHHOOK_REVERSAL_ROLL_RATE_DPS),
+                _ => Use::Unused,
+            }) => fishhook_reversal_roll_rate_rps * DEG, sweep;
+            /// `table`: rows `[t_s, swa_deg]`, 2 to 16 rows, times ≥ 0 and strictly increasing, angles
+            /// within the vehicle's `swa_max_deg`. Required for `table`.
+            // Rows, not a number: checked by the hook (validate.rs `steering_table`), written into
+            // the table words (`table_len`, `table_t_s`, `table_swa_rad`) by hand.
+            table: SteeringRows, "-", Rule::Any, by_kind(|k| match k {
+                ManeuverKind::Table => Use::Hand,
+                _ => Use::Unused,
+            }) => none, no_sweep;
+        }
+    };
+}
+pub(crate) use maneuver_table;
+
+/// The `[road]` table: the road under the tires. Its fields but `friction_scale` are `iso8608`'s.
+macro_rules! road_table {
+    ($then:ident [$($head:tt)*]) => {
+        $then! { [$($head)*]
+            /// `flat` or `iso8608`. Default `flat`.
+            // By hand before the table (the other fields depend on it); no word of its own.
+            kind: RoadKind, "-", Rule::Any, by_hand => none, no_sweep;
+            // The iso8608 fields below are the road spec's (`model::road::RoadSpec`, validated
+            // once the vehicle's track is known), not `Params` words: slot `none`.
+            /// ISO 8608 class `A`…`H` (`iso8608`; exclusive with `gd_n0_m3`). Default `C`.
+            // An enum, exclusive with gd_n0_m3: both by the hook at gd_n0_m3's place.
+            class: RoadClass, "-", Rule::Any, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Hand,
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// Displacement PSD at n0 = 0.1 cycles/m, m³, ≥ 0 (`iso8608`; exclusive with `class`).
+            // Its sweep paths (road.gd_n0_m3, road.roughness_scale) set the per-run road spec
+            // (param_path.rs).
+            gd_n0_m3: f64, "m³", Rule::NonNegative, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Hand,
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// PSD slope w, > 0 (`iso8608`). Default 2.
+            waviness: f64, "-", Rule::Positive, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Default(ISO_WAVINESS),
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// Road period, m, > 0 (`iso8608`; a longer run wraps). Default 409.6.
+            length_m: f64, "m", Rule::Positive, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Default(defaults::ROAD_LENGTH_M),
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// Grid spacing, m, > 0 (`iso8608`). Default 0.1.
+            dx_m: f64, "m", Rule::Positive, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Default(defaults::ROAD_DX_M),
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// Lowest spatial frequency with roughness, cycles/m (`iso8608`). Default 0.011.
+            n_min_cycles_per_m: f64, "cycles/m", Rule::Positive, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Default(DEFAULT_N_MIN),
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// Highest spatial frequency with roughness, cycles/m, ≤ 1/(2·dx) (`iso8608`). Default 2.83.
+            n_max_cycles_per_m: f64, "cycles/m", Rule::Positive, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Default(DEFAULT_N_MAX),
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// `independent`, `identical` or `coherent` (`iso8608`). Default `independent`.
+            // An enum: the hook fills its default.
+            coherence: CoherenceKind, "-", Rule::Any, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Hand,
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// Track distance of `coherent` tracks, m, > 0. Default: the vehicle's load-weighted track.
+            // By the hook: used only with coherence = "coherent" (a kind within the kind).
+            coherence_track_m: f64, "m", Rule::Positive, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Hand,
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// `random` or `deterministic` (`iso8608`). Default `random`.
+            // An enum: the hook fills its default.
+            amplitudes: AmplitudesKind, "-", Rule::Any, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Hand,
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// Road friction scaling μ_road / μ_tire applied to the tire's friction, > 0. Default 1.
+            // By hand before the table, so its message comes first, with a hint appended
+            // (validate.rs `road`); every kind uses it.
+            friction_scale: f64, "-", Rule::Positive, by_hand => road_friction_scale, sweep;
+        }
+    };
+}
+pub(crate) use road_table;
+
+/// The `[rollover]` table: when a run counts as rolled over.
+macro_rules! rollover_table {
+    ($then:ident [$($head:tt)*]) => {
+        $then! { [$($head)*]
+            /// Rollover roll angle, deg, 0 < · ≤ 180; 0 selects the vehicle's static tip angle
+            /// atan(T/(2h)). Default 0.
+            // By hand: 0 is allowed besides the rule's range (it means the static tip angle),
+            // which no `Rule` says in its message.
+            angle_deg: f64, "deg", crate::scenario::common::ROLLOVER_ANGLE_RULE, by_hand => rollover_angle_rad * DEG, no_sweep;
+            /// Follow the rollover with the free-body contact model (quarter turns counted) instead of
+            /// freezing the run. Default false.
+            // A bool: its word is 1 or 0, by hand.
+            follow: bool, "-", Rule::Any, by_hand => follow_rollover, no_sweep;
+            /// Time-to-rollover warning level, s, > 0: a run's TTR warning (`runs.csv` `ttr_lead_s`) is
+            /// the first time its predicted time to rollover falls below it. Default 1.
+            ttr_warning_s: f64, "s", Rule::Positive, default(defaults::TTR_WARNING_S) => ttr_warning_s, no_sweep;
+        }
+    };
+}
+pub(crate) use rollover_table;
+
+/// `TABLE! { kinded_struct [ATTRS struct Checked: Raw => Params; kind KindType;] }`: the checked
+/// struct of a table whose fields depend on a kind (every line `by_kind(|k| …)` or `by_hand`;
+/// every checked field an `Option`, `None` where the kind does not use it), with
+///
+/// - `check(raw, kind, ck, at, why, hook)`: first every field the kind does not use but the
+///   file gives (`not used {why}; remove it`), then, in declaration order, every used field:
+///   its default and rule for `Use::Default`, then `hook(name, &mut checked, ck)`, which checks
+///   the `Use::Hand` and `by_hand` fields (and fills them in) and adds rules across fields;
+///   `None` if a message was added;
+/// - `rule(name)`: the line's rule, for the hook;
+/// - `assign`: the words of the `by_kind` fields with a slot (0 where the kind does not use
+///   them); `resolved`: the raw struct with the checked values.
+///
+/// Needs `Ck`, `Rule` and `Use` in scope.
+macro_rules! kinded_struct {
+    ([$(#[$m:meta])* struct $checked:ident: $raw:ident => $params:ty; kind $kty:ty;]
+     $( $(#[doc = $doc:literal])* $name:ident : $ty:tt, $unit:literal, $rule:expr,
+        $kind:ident $(($use:expr))? => $slot:ident $(* $a:tt)?, $sweep:ident; )*) => {
+        $(#[$m])*
+        pub(crate) struct $checked {
+            $( $(#[doc = $doc])* pub(crate) $name: Option<$ty>, )*
+        }
+
+        impl $checked {
+            /// The rule of field `name` (`Rule::Any` for an unknown name).
+            #[allow(dead_code)]
+            pub(crate) fn rule(name: &str) -> Rule {
+                match name {
+                    $( stringify!($name) => $rule, )*
+                    _ => Rule::Any,
+                }
+            }
+
+            /// Checks `raw` for `kind` (see [`kinded_struct!`]); the path of field `n` is `at(n)`.
+            pub(crate) fn check(
+                raw: &$raw,
+                kind: $kty,
+                ck: &mut Ck,
+                at: &dyn Fn(&str) -> String,
+                why: &str,
+                hook: &mut dyn FnMut(&'static str, &mut $checked, &mut Ck),
+            ) -> Option<$checked> {
+                let start = ck.count();
+                $( $crate::scenario::table::kind_unused!(
+                    raw.$name, ck, at(stringify!($name)), why, kind, $kind $(($use))?
+                ); )*
+                let mut out = $checked { $( $name: None, )* };
+                $( $crate::scenario::table::kind_check!(
+                    $ty, out, $name, raw.$name, ck, at(stringify!($name)), $rule, kind, hook,
+                    $kind $(($use))?
+                ); )*
+                (ck.count() == start).then_some(out)
+            }
+
+            /// Writes the `by_kind` fields that have a slot into `p` (0 where not used).
+            #[allow(dead_code, unused_variables)]
+            pub(crate) fn assign(&self, p: &mut $params) {
+                $( $crate::scenario::table::kind_assign!(p, self.$name, $kind, $slot $(* $a)?); )*
+            }
+
+            /// The raw struct with the checked values.
+            #[allow(dead_code)]
+            pub(crate) fn resolved(&self) -> $raw {
+                $raw { $( $name: self.$name.clone(), )* }
+            }
+        }
+    };
+}
+pub(crate) use kinded_struct;
+
+macro_rules! kind_unused {
+    ($v:expr, $ck:ident, $path:expr, $why:ident, $k:ident, by_kind($use:expr)) => {
+        if ($use)($k) == $crate::scenario::table::Use::Unused {
+            $ck.unused(&$path, &$v, $why);
+        }
+    };
+    ($v:expr, $ck:ident, $path:expr, $why:ident, $k:ident, by_hand) => {};
+}
+pub(crate) use kind_unused;
+
+macro_rules! kind_check {
+    (f64, $out:ident, $name:ident, $v:expr, $ck:ident, $path:expr, $rule:expr, $k:ident,
+     $hook:ident, by_kind($use:expr)) => {
+        match ($use)($k) {
+            $crate::scenario::table::Use::Unused => {}
+            u => {
+                if let $crate::scenario::table::Use::Default(d) = u {
+                    $out.$name = $ck.opt(&$path, $v, d, $rule);
+                }
+                $hook(stringify!($name), &mut $out, $ck);
+            }
+        }
+    };
+    ($ty:tt, $out:ident, $name:ident, $v:expr, $ck:ident, $path:expr, $rule:expr, $k:ident,
+     $hook:ident, by_kind($use:expr)) => {
+        // Not a number: used means checked by the hook.
+        match ($use)($k) {
+            $crate::scenario::table::Use::Unused => {}
+            u => {
+                debug_assert_eq!(
+                    u,
+                    $crate::scenario::table::Use::Hand,
+                    "{} is not a number",
+                    stringify!($name)
+                );
+                $hook(stringify!($name), &mut $out, $ck);
+            }
+        }
+    };
+    ($ty:tt, $out:ident, $name:ident, $v:expr, $ck:ident, $path:expr, $rule:expr, $k:ident,
+     $hook:ident, by_hand) => {
+        $hook(stringify!($name), &mut $out, $ck);
+    };
+}
+pub(crate) use kind_check;
+
+macro_rules! kind_assign {
+    ($p:ident, $v:expr, by_hand, $($slot:tt)*) => {};
+    ($p:ident, $v:expr, by_kind, none) => {};
+    ($p:ident, $v:expr, by_kind, $slot:ident) => {
+        $p.$slot = $v.unwrap_or(0.0);
+    };
+    ($p:ident, $v:expr, by_kind, $slot:ident * $a:tt) => {
+        $p.$slot = $a * $v.unwrap_or(0.0);
+    };
+}
+pub(crate) use kind_assign;
+
+#[cfg(test)]
+mod kinded_tests {
+    use crate::model::params::Params;
+    use crate::scenario::check::{Ck, Rule};
+    use crate::scenario::file::{ManeuverFile, ManeuverKind, RoadFile, RoadKind};
+    use crate::scenario::validate::{Maneuver, RoadTable};
+
+    fn maneuver() -> ManeuverFile {
+        ManeuverFile {
+            kind: None,
+            start_s: None,
+            rate_dps: None,
+            ramp_time_s: None,
+            frequency_hz: None,
+            dwell_s: None,
+            reversal_roll_rate_dps: None,
+            table: None,
+        }
+    }
+
+    fn messages(ck: &Ck) -> Vec<(&str, &str)> {
+        ck.errs
+            .iter()
+            .map(|v| (v.field.as_str(), v.reason.as_str()))
+            .collect()
+    }
+
+    #[test]
+    fn a_kind_gets_its_defaults_and_leaves_the_other_fields_unset() {
+        let mut ck = Ck::new("s.toml", "");
+        let mut hooked = Vec::new();
+        let m = Maneuver::check(
+            &maneuver(),
+            ManeuverKind::Fishhook,
+            &mut ck,
+            &|n| format!("maneuver.{n}"),
+            "by maneuver kind \"fishhook\"",
+            &mut |name, _, _| hooked.push(name),
+        )
+        .unwrap_or_else(|| panic!("a valid fishhook refused: {:?}", ck.errs));
+        assert_eq!(m.start_s, Some(1.0));
+        assert_eq!(m.rate_dps, Some(720.0));
+        assert_eq!(m.dwell_s, Some(3.0));
+        assert_eq!(m.reversal_roll_rate_dps, Some(1.5));
+        assert_eq!(
+            (m.ramp_time_s, m.frequency_hz, &m.table),
+            (None, None, &None)
+        );
+        // The hook runs at the place of every field the kind uses, and of the `by_hand` kind.
+        assert_eq!(
+            hooked,
+            [
+                "kind",
+                "start_s",
+                "rate_dps",
+                "dwell_s",
+                "reversal_roll_rate_dps"
+            ]
+        );
+        let mut p = Params::<f64>::default();
+        p.sine_frequency_hz = 9.0;
+        m.assign(&mut p);
+        assert_eq!(p.steer_start_s, 1.0);
+        assert_eq!(p.steer_rate_rps.to_bits(), 720f64.to_radians().to_bits());
+        // Not used by the kind: its word is 0.
+        assert_eq!(p.sine_frequency_hz, 0.0);
+        let r = m.resolved();
+        assert_eq!(r.number("dwell_s"), Some(3.0));
+        assert_eq!(r.number("frequency_hz"), None);
+    }
+
+    #[test]
+    fn refused_fields_come_first_then_the_used_ones_in_declaration_order() {
+        let mut raw = maneuver();
+        raw.reversal_roll_rate_dps = Some(-2.0);
+        raw.dwell_s = Some(f64::NAN);
+        raw.frequency_hz = Some(0.7);
+        raw.table = Some(vec![vec![0.0, 1.0]]);
+        let mut ck = Ck::new("s.toml", "");
+        let m = Maneuver::check(
+            &raw,
+            ManeuverKind::Fishhook,
+            &mut ck,
+            &|n| format!("maneuver.{n}"),
+            "by maneuver kind \"fishhook\"",
+            &mut |_, _, _| {},
+        );
+        assert!(m.is_none());
+        assert_eq!(
+            messages(&ck),
+            [
+                (
+                    "maneuver.frequency_hz",
+                    "not used by maneuver kind \"fishhook\"; remove it"
+                ),
+                (
+                    "maneuver.table",
+                    "not used by maneuver kind \"fishhook\"; remove it"
+                ),
+                ("maneuver.dwell_s", "must be finite, got NaN"),
+                ("maneuver.reversal_roll_rate_dps", "must be > 0, got -2"),
+            ]
+        );
+    }
+
+    #[test]
+    fn a_flat_road_refuses_the_iso8608_fields() {
+        let raw = RoadFile {
+            kind: Some(RoadKind::Flat),
+            class: None,
+            gd_n0_m3: None,
+            waviness: Some(2.0),
+            length_m: None,
+            dx_m: Some(0.1),
+            n_min_cycles_per_m: None,
+            n_max_cycles_per_m: None,
+            coherence: None,
+            coherence_track_m: None,
+            amplitudes: None,
+            friction_scale: Some(0.8),
+        };
+        let why = "by road kind \"flat\"";
+        let at = |n: &str| format!("road.{n}");
+        let mut ck = Ck::new("s.toml", "");
+        assert!(
+            RoadTable::check(&raw, RoadKind::Flat, &mut ck, &at, why, &mut |_, _, _| {}).is_none()
+        );
+        assert_eq!(
+            messages(&ck),
+            [
+                ("road.waviness", "not used by road kind \"flat\"; remove it"),
+                ("road.dx_m", "not used by road kind \"flat\"; remove it"),
+            ]
+        );
+        let mut ck = Ck::new("s.toml", "");
+        let c = RoadTable::check(
+            &raw,
+            RoadKind::Iso8608,
+            &mut ck,
+            &at,
+            why,
+            &mut |_, _, _| {},
+        )
+        .unwrap_or_else(|| panic!("refused: {:?}", ck.errs));
+        assert_eq!(
+            (c.waviness, c.length_m, c.dx_m),
+            (Some(2.0), Some(409.6), Some(0.1))
+        );
+        assert_eq!(RoadTable::rule("gd_n0_m3"), Rule::NonNegative);
+    }
+
+    #[test]
+    fn the_kinded_tables_sweep_fields_are_declared_in_order_with_their_factors() {
+        use crate::scenario::fields::{scenario_fields, DEG};
+        macro_rules! o {
+            ($slot:ident) => {
+                std::mem::offset_of!(Params<f64>, $slot)
+            };
+        }
+        let got: Vec<(&str, &str, &str, Rule, usize, f64)> = scenario_fields()
+            .iter()
+            .flat_map(|(t, fs)| {
+                fs.iter()
+                    .map(move |f| (*t, f.name, f.unit, f.rule, f.offset, f.a))
+            })
+            .filter(|(t, ..)| matches!(*t, "road" | "maneuver"))
+            .collect();
+        let (pos, nonneg) = (Rule::Positive, Rule::NonNegative);
+        assert_eq!(
+            got,
+            [
+                (
+                    "road",
+                    "friction_scale",
+                    "-",
+                    pos,
+                    o!(road_friction_scale),
+                    1.0
+                ),
+                ("maneuver", "start_s", "s", nonneg, o!(steer_start_s), 1.0),
+                (
+                    "maneuver",
+                    "rate_dps",
+                    "deg/s",
+                    pos,
+                    o!(steer_rate_rps),
+                    DEG
+                ),
+                (
+                    "maneuver",
+                    "frequency_hz",
+                    "Hz",
+                    pos,
+                    o!(sine_frequency_hz),
+                    1.0
+                ),
+                ("maneuver", "dwell_s", "s", nonneg, o!(dwell_s), 1.0),
+                (
+                    "maneuver",
+                    "reversal_roll_rate_dps",
+                    "deg/s",
+                    pos,
+                    o!(fishhook_reversal_roll_rate_rps),
+                    DEG
+                ),
+            ]
+        );
     }
 }

@@ -23,18 +23,19 @@ use crate::scenario::fields::DEG;
 use crate::scenario::file::{
     defaults, AmplitudesKind, CoherenceKind, CurbFile, GridAxis, GridFile, InitialFile,
     ManeuverFile, ManeuverKind, RoadFile, RoadKind, RolloverFile, ScenarioFile, SimulationFile,
-    SpeedFile, SpeedMode, VehicleFile, VehicleRef,
+    SpeedFile, SpeedMode, SteeringRows, VehicleFile, VehicleRef,
 };
 use crate::scenario::run_rules::static_checks;
 use crate::scenario::table::{
-    checked_struct, curb_table, initial_table, simulation_table, speed_table,
+    checked_struct, curb_table, initial_table, kinded_struct, maneuver_table, road_table,
+    rollover_table, simulation_table, speed_table, Use,
 };
 use crate::scenario::toml_path;
 use crate::scenario::validated::Scenario;
 use crate::scenario::vehicle::{vehicle, Vehicle};
 use crate::scenario::{param_path, sweep_spec};
 
-use crate::scenario::common::{axis, join_clean};
+use crate::scenario::common::{axis, join_clean, ROLLOVER_ANGLE_RULE};
 pub use crate::scenario::common::{
     DT_OMEGA_LIMIT, MAX_GRID_VALUES, MAX_INITIAL_SPEED_MPS, MAX_STEPS,
 };
@@ -191,14 +192,13 @@ fn scenario(raw: &ScenarioFile, ck: &mut Ck, v: Option<&Vehicle>, path: &Path) -
     // Fill the parameters.
     let mut p = v.p;
     sim.assign(&mut p);
-    p.maneuver_kind = man.kind_code as f64;
-    p.steer_start_s = man.start_s;
-    p.steer_rate_rps = man.rate_dps.to_radians();
-    p.sine_frequency_hz = man.frequency_hz;
-    p.dwell_s = man.dwell_s;
-    p.fishhook_reversal_roll_rate_rps = man.reversal_roll_rate_dps.to_radians();
-    p.table_len = man.table.len() as f64;
-    for (k, row) in man.table.iter().enumerate() {
+    man.assign(&mut p);
+    if let Some(k) = man.kind {
+        p.maneuver_kind = kind_code(k) as f64;
+    }
+    let rows = man.table.as_deref().unwrap_or(&[]);
+    p.table_len = rows.len() as f64;
+    for (k, row) in rows.iter().enumerate() {
         p.table_t_s[k] = row[0];
         p.table_swa_rad[k] = row[1].to_radians();
     }
@@ -211,9 +211,11 @@ fn scenario(raw: &ScenarioFile, ck: &mut Ck, v: Option<&Vehicle>, path: &Path) -
     p.pid_ki = speed.ki;
     p.drive_force_max_n = speed.force_max_n;
     initial.assign(&mut p);
-    p.rollover_angle_rad = rollover.angle_deg.to_radians();
-    p.follow_rollover = if rollover.follow { 1.0 } else { 0.0 };
-    p.ttr_warning_s = rollover.ttr_warning_s;
+    rollover.assign(&mut p);
+    if let (Some(angle), Some(follow)) = (rollover.angle_deg, rollover.follow) {
+        p.rollover_angle_rad = DEG * angle;
+        p.follow_rollover = if follow { 1.0 } else { 0.0 };
+    }
     if let Some(c) = &curb {
         p.curb_active = 1.0;
         c.table.assign(&mut p);
@@ -300,25 +302,19 @@ fn scenario(raw: &ScenarioFile, ck: &mut Ck, v: Option<&Vehicle>, path: &Path) -
             swa_deg: Some(GridAxis::List(grid.1.clone())),
             axis: None,
         }),
-        maneuver: Some(man.resolved),
+        maneuver: Some(man.resolved()),
         speed: Some(speed.table.resolved()),
         initial: Some(initial.resolved()),
         road: Some(resolved_road(&road, road_spec.as_ref())),
-        rollover: Some(RolloverFile {
-            angle_deg: Some(rollover.angle_deg),
-            follow: Some(rollover.follow),
-            ttr_warning_s: Some(rollover.ttr_warning_s),
-        }),
+        rollover: Some(rollover.resolved()),
         curb: curb.as_ref().map(|c| c.table.resolved()),
         simulation: Some(sim.resolved()),
         sampling: None,
     };
     // Grid axes over further parameters and Monte Carlo sampling (they resolve against the rest).
-    let resolved_json = serde_json::to_value(&resolved).expect("a resolved scenario serializes");
     let cx = param_path::Context {
         template: &p,
         vehicle: &v.resolved,
-        resolved: &resolved_json,
         scenario: &resolved,
         road_gd_n0_m3: road_spec.as_ref().map(|r| r.gd_n0_m3),
     };
@@ -407,17 +403,10 @@ fn simulation(s: Option<&SimulationFile>, ck: &mut Ck) -> Option<Simulation> {
     Some(sim)
 }
 
-struct Maneuver {
-    kind_code: u32,
-    start_s: f64,
-    rate_dps: f64,
-    ramp_time_s: Option<f64>,
-    frequency_hz: f64,
-    dwell_s: f64,
-    reversal_roll_rate_dps: f64,
-    table: Vec<[f64; 2]>,
-    resolved: ManeuverFile,
-}
+maneuver_table! { kinded_struct [
+    /// The checked `[maneuver]`: the fields its kind uses (`None`: not used).
+    struct Maneuver: ManeuverFile => Params<f64>; kind ManeuverKind;
+] }
 
 fn maneuver(
     m: &ManeuverFile,
@@ -426,172 +415,65 @@ fn maneuver(
     swa_max_deg: Option<f64>,
     t_end_s: Option<f64>,
 ) -> Option<Maneuver> {
-    let start = ck.count();
-    let why = format!("by maneuver kind \"{}\"", kind.name());
     use ManeuverKind as K;
-    let uses_start = !matches!(kind, K::Table | K::None);
-    let uses_rate = matches!(kind, K::RampHold | K::JTurn | K::Fishhook);
-    let uses_ramp_time = matches!(kind, K::RampHold | K::JTurn);
-    let uses_dwell = matches!(kind, K::Fishhook | K::SineDwell);
-    if !uses_start {
-        ck.unused("maneuver.start_s", &m.start_s, &why);
-    }
-    if !uses_rate {
-        ck.unused("maneuver.rate_dps", &m.rate_dps, &why);
-    }
-    if !uses_ramp_time {
-        ck.unused("maneuver.ramp_time_s", &m.ramp_time_s, &why);
-    }
-    if kind != K::SineDwell {
-        ck.unused("maneuver.frequency_hz", &m.frequency_hz, &why);
-    }
-    if !uses_dwell {
-        ck.unused("maneuver.dwell_s", &m.dwell_s, &why);
-    }
-    if kind != K::Fishhook {
-        ck.unused(
-            "maneuver.reversal_roll_rate_dps",
-            &m.reversal_roll_rate_dps,
-            &why,
-        );
-    }
-    if kind != K::Table {
-        ck.unused("maneuver.table", &m.table, &why);
-    }
-
-    let start_s = if uses_start {
-        ck.opt(
-            "maneuver.start_s",
-            m.start_s,
-            defaults::STEER_START_S,
-            Rule::NonNegative,
-        )
-    } else {
-        Some(0.0)
-    };
-    if let (Some(s), Some(t)) = (start_s, t_end_s) {
-        if uses_start && s >= t {
-            ck.push(
-                "maneuver.start_s",
-                format!("{s} s is not before the end of the simulation (t_end_s = {t} s)"),
-            );
+    let why = format!("by maneuver kind \"{}\"", kind.name());
+    let at = |n: &str| format!("maneuver.{n}");
+    let mut c = Maneuver::check(m, kind, ck, &at, &why, &mut |name, c, ck| match name {
+        "start_s" => {
+            if let (Some(s), Some(t)) = (c.start_s, t_end_s) {
+                if s >= t {
+                    ck.push(
+                        "maneuver.start_s",
+                        format!("{s} s is not before the end of the simulation (t_end_s = {t} s)"),
+                    );
+                }
+            }
         }
-    }
-    let mut ramp_time_s = None;
-    let rate_dps = match kind {
-        K::RampHold | K::JTurn => match (m.rate_dps, m.ramp_time_s) {
-            (Some(_), Some(_)) => {
-                ck.push(
-                    "maneuver.ramp_time_s",
-                    "give either rate_dps or ramp_time_s, not both",
-                );
-                None
+        // `ramp_hold`, `j_turn`: the rate or the ramp time (`fishhook` has its default).
+        "rate_dps" if matches!(kind, K::RampHold | K::JTurn) => match (m.rate_dps, m.ramp_time_s) {
+            (Some(_), Some(_)) => ck.push(
+                "maneuver.ramp_time_s",
+                "give either rate_dps or ramp_time_s, not both",
+            ),
+            (Some(r), None) => {
+                c.rate_dps = ck.check("maneuver.rate_dps", r, Maneuver::rule("rate_dps"))
             }
-            (Some(r), None) => ck.check("maneuver.rate_dps", r, Rule::Positive),
             (None, Some(t)) => {
-                ramp_time_s = ck.check("maneuver.ramp_time_s", t, Rule::Positive);
-                ramp_time_s.map(|_| 0.0)
+                c.ramp_time_s = ck.check("maneuver.ramp_time_s", t, Maneuver::rule("ramp_time_s"))
             }
-            (None, None) if kind == K::JTurn => Some(defaults::J_TURN_RATE_DPS),
-            (None, None) => {
-                ck.push(
-                    "maneuver.rate_dps",
-                    "required field missing: ramp_hold needs rate_dps or ramp_time_s",
-                );
-                None
-            }
+            (None, None) if kind == K::JTurn => c.rate_dps = Some(defaults::J_TURN_RATE_DPS),
+            (None, None) => ck.push(
+                "maneuver.rate_dps",
+                "required field missing: ramp_hold needs rate_dps or ramp_time_s",
+            ),
         },
-        K::Fishhook => ck.opt(
-            "maneuver.rate_dps",
-            m.rate_dps,
-            defaults::FISHHOOK_RATE_DPS,
-            Rule::Positive,
-        ),
-        _ => Some(0.0),
-    };
-    let frequency_hz = if kind == K::SineDwell {
-        ck.opt(
-            "maneuver.frequency_hz",
-            m.frequency_hz,
-            defaults::SINE_FREQUENCY_HZ,
-            Rule::Positive,
-        )
-    } else {
-        Some(0.0)
-    };
-    let dwell_s = match kind {
-        K::SineDwell => ck.opt(
-            "maneuver.dwell_s",
-            m.dwell_s,
-            defaults::SINE_DWELL_S,
-            Rule::NonNegative,
-        ),
-        K::Fishhook => ck.opt(
-            "maneuver.dwell_s",
-            m.dwell_s,
-            defaults::FISHHOOK_DWELL_S,
-            Rule::NonNegative,
-        ),
-        _ => Some(0.0),
-    };
-    let reversal = if kind == K::Fishhook {
-        ck.opt(
-            "maneuver.reversal_roll_rate_dps",
-            m.reversal_roll_rate_dps,
-            defaults::FISHHOOK_REVERSAL_ROLL_RATE_DPS,
-            Rule::Positive,
-        )
-    } else {
-        Some(0.0)
-    };
-    let mut table = Vec::new();
-    if kind == K::Table {
-        match &m.table {
+        "table" => match &m.table {
             None => ck.push(
                 "maneuver.table",
                 "required field missing: rows [t_s, swa_deg]",
             ),
-            Some(rows) => table = steering_table(rows, ck, swa_max_deg),
-        }
-    }
-    if ck.count() > start {
-        return None;
-    }
-    let (start_s, rate_dps, frequency_hz, dwell_s, reversal) = (
-        start_s.expect("checked"),
-        rate_dps.expect("checked"),
-        frequency_hz.expect("checked"),
-        dwell_s.expect("checked"),
-        reversal.expect("checked"),
-    );
-    let resolved = ManeuverFile {
-        kind: Some(kind),
-        start_s: uses_start.then_some(start_s),
-        rate_dps: (uses_rate && ramp_time_s.is_none()).then_some(rate_dps),
-        ramp_time_s,
-        frequency_hz: (kind == K::SineDwell).then_some(frequency_hz),
-        dwell_s: uses_dwell.then_some(dwell_s),
-        reversal_roll_rate_dps: (kind == K::Fishhook).then_some(reversal),
-        table: (kind == K::Table).then(|| table.iter().map(|r| r.to_vec()).collect()),
-    };
-    Some(Maneuver {
-        kind_code: match kind {
-            K::RampHold => maneuver_kind::RAMP_HOLD,
-            K::JTurn => maneuver_kind::J_TURN,
-            K::Fishhook => maneuver_kind::FISHHOOK,
-            K::SineDwell => maneuver_kind::SINE_DWELL,
-            K::Table => maneuver_kind::TABLE,
-            K::None => maneuver_kind::NONE,
+            Some(rows) => {
+                let rows = steering_table(rows, ck, swa_max_deg);
+                c.table = Some(rows.iter().map(|r| r.to_vec()).collect());
+            }
         },
-        start_s,
-        rate_dps,
-        ramp_time_s,
-        frequency_hz,
-        dwell_s,
-        reversal_roll_rate_dps: reversal,
-        table,
-        resolved,
-    })
+        _ => {}
+    })?;
+    c.kind = Some(kind);
+    Some(c)
+}
+
+/// The code of a maneuver kind (`Params::maneuver_kind`).
+fn kind_code(kind: ManeuverKind) -> u32 {
+    use ManeuverKind as K;
+    match kind {
+        K::RampHold => maneuver_kind::RAMP_HOLD,
+        K::JTurn => maneuver_kind::J_TURN,
+        K::Fishhook => maneuver_kind::FISHHOOK,
+        K::SineDwell => maneuver_kind::SINE_DWELL,
+        K::Table => maneuver_kind::TABLE,
+        K::None => maneuver_kind::NONE,
+    }
 }
 
 fn steering_table(rows: &[Vec<f64>], ck: &mut Ck, swa_max_deg: Option<f64>) -> Vec<[f64; 2]> {
@@ -794,6 +676,11 @@ fn initial(i: Option<&InitialFile>, ck: &mut Ck) -> Option<Initial> {
     Initial::check(i, ck, &|n| format!("initial.{n}"), &mut |_, _| {}).ok()
 }
 
+road_table! { kinded_struct [
+    /// The checked `[road]`: the fields its kind uses (`None`: not used).
+    struct RoadTable: RoadFile => Params<f64>; kind RoadKind;
+] }
+
 struct Road {
     friction_scale: f64,
     /// The generated road (coherent track 0 = to be filled with the vehicle's track).
@@ -809,12 +696,12 @@ fn road(r: Option<&RoadFile>, ck: &mut Ck) -> Option<Road> {
             class: None,
         });
     };
-    let start = ck.count();
+    // Before the kind's fields, so its message comes first.
     let friction = ck.opt(
         "road.friction_scale",
         r.friction_scale,
         defaults::FRICTION_SCALE,
-        Rule::Positive,
+        RoadTable::rule("friction_scale"),
     );
     if friction.is_none() {
         if let Some(last) = ck.errs.last_mut() {
@@ -824,94 +711,86 @@ fn road(r: Option<&RoadFile>, ck: &mut Ck) -> Option<Road> {
         }
     }
     let kind = r.kind.unwrap_or(RoadKind::Flat);
-    if kind == RoadKind::Flat {
-        let why = "by road kind \"flat\" (set kind = \"iso8608\")";
-        ck.unused("road.class", &r.class, why);
-        ck.unused("road.gd_n0_m3", &r.gd_n0_m3, why);
-        ck.unused("road.waviness", &r.waviness, why);
-        ck.unused("road.length_m", &r.length_m, why);
-        ck.unused("road.dx_m", &r.dx_m, why);
-        ck.unused("road.n_min_cycles_per_m", &r.n_min_cycles_per_m, why);
-        ck.unused("road.n_max_cycles_per_m", &r.n_max_cycles_per_m, why);
-        ck.unused("road.coherence", &r.coherence, why);
-        ck.unused("road.coherence_track_m", &r.coherence_track_m, why);
-        ck.unused("road.amplitudes", &r.amplitudes, why);
-        if ck.count() > start {
-            return None;
+    // Only `flat` leaves fields unused.
+    let why = "by road kind \"flat\" (set kind = \"iso8608\")";
+    let at = |n: &str| format!("road.{n}");
+    let c = RoadTable::check(r, kind, ck, &at, why, &mut |name, c, ck| match name {
+        // `class` and `gd_n0_m3` (at the place of the second): one of them, or class C.
+        "gd_n0_m3" => {
+            c.gd_n0_m3 = match (r.class, r.gd_n0_m3) {
+                (Some(_), Some(_)) => {
+                    ck.push("road.gd_n0_m3", "give either class or gd_n0_m3, not both");
+                    None
+                }
+                (Some(cl), None) => Some(cl.gd_n0()),
+                (None, Some(g)) => ck.check("road.gd_n0_m3", g, RoadTable::rule("gd_n0_m3")),
+                (None, None) => Some(RoadClass::C.gd_n0()),
+            };
+            c.class = match (r.class, r.gd_n0_m3) {
+                (Some(cl), _) => Some(cl),
+                (None, None) => Some(RoadClass::C),
+                _ => None,
+            };
         }
+        "coherence" => c.coherence = Some(r.coherence.unwrap_or(CoherenceKind::Independent)),
+        "coherence_track_m" => {
+            if c.coherence != Some(CoherenceKind::Coherent) {
+                ck.unused(
+                    "road.coherence_track_m",
+                    &r.coherence_track_m,
+                    "unless coherence = \"coherent\"",
+                );
+            }
+            c.coherence_track_m = r.coherence_track_m.and_then(|t| {
+                ck.check(
+                    "road.coherence_track_m",
+                    t,
+                    RoadTable::rule("coherence_track_m"),
+                )
+            });
+        }
+        "amplitudes" => c.amplitudes = Some(r.amplitudes.unwrap_or(AmplitudesKind::Random)),
+        _ => {}
+    });
+    let (Some(c), Some(friction_scale)) = (c, friction) else {
+        return None;
+    };
+    if kind == RoadKind::Flat {
         return Some(Road {
-            friction_scale: friction?,
+            friction_scale,
             spec: None,
             class: None,
         });
     }
-    let gd = match (r.class, r.gd_n0_m3) {
-        (Some(_), Some(_)) => {
-            ck.push("road.gd_n0_m3", "give either class or gd_n0_m3, not both");
-            None
-        }
-        (Some(c), None) => Some(c.gd_n0()),
-        (None, Some(g)) => ck.check("road.gd_n0_m3", g, Rule::NonNegative),
-        (None, None) => Some(RoadClass::C.gd_n0()),
-    };
-    let class = match (r.class, r.gd_n0_m3) {
-        (Some(c), _) => Some(c),
-        (None, None) => Some(RoadClass::C),
-        _ => None,
-    };
-    let w = ck.opt("road.waviness", r.waviness, ISO_WAVINESS, Rule::Positive);
-    let len = ck.opt(
-        "road.length_m",
-        r.length_m,
-        defaults::ROAD_LENGTH_M,
-        Rule::Positive,
-    );
-    let dx = ck.opt("road.dx_m", r.dx_m, defaults::ROAD_DX_M, Rule::Positive);
-    let n_min = ck.opt(
-        "road.n_min_cycles_per_m",
-        r.n_min_cycles_per_m,
-        DEFAULT_N_MIN,
-        Rule::Positive,
-    );
-    let n_max = ck.opt(
-        "road.n_max_cycles_per_m",
-        r.n_max_cycles_per_m,
-        DEFAULT_N_MAX,
-        Rule::Positive,
-    );
-    let coherence = r.coherence.unwrap_or(CoherenceKind::Independent);
-    if coherence != CoherenceKind::Coherent {
-        ck.unused(
-            "road.coherence_track_m",
-            &r.coherence_track_m,
-            "unless coherence = \"coherent\"",
-        );
-    }
-    let track = r
-        .coherence_track_m
-        .and_then(|t| ck.check("road.coherence_track_m", t, Rule::Positive));
-    if ck.count() > start {
+    let (Some(gd), Some(len), Some(dx), Some(w), Some(n_min), Some(n_max)) = (
+        c.gd_n0_m3,
+        c.length_m,
+        c.dx_m,
+        c.waviness,
+        c.n_min_cycles_per_m,
+        c.n_max_cycles_per_m,
+    ) else {
         return None;
-    }
-    let mut spec = RoadSpec::from_gd(gd?, len?, dx?);
-    spec.waviness = w?;
-    spec.n_min = n_min?;
-    spec.n_max = n_max?;
-    spec.coherence = match coherence {
-        CoherenceKind::Independent => Coherence::Independent,
-        CoherenceKind::Identical => Coherence::Identical,
-        CoherenceKind::Coherent => Coherence::Coherent {
-            track_width_m: track.unwrap_or(0.0),
-        },
     };
-    spec.amplitudes = match r.amplitudes.unwrap_or(AmplitudesKind::Random) {
-        AmplitudesKind::Random => Amplitudes::Random,
-        AmplitudesKind::Deterministic => Amplitudes::Deterministic,
+    let mut spec = RoadSpec::from_gd(gd, len, dx);
+    spec.waviness = w;
+    spec.n_min = n_min;
+    spec.n_max = n_max;
+    spec.coherence = match c.coherence {
+        Some(CoherenceKind::Coherent) => Coherence::Coherent {
+            track_width_m: c.coherence_track_m.unwrap_or(0.0),
+        },
+        Some(CoherenceKind::Identical) => Coherence::Identical,
+        _ => Coherence::Independent,
+    };
+    spec.amplitudes = match c.amplitudes {
+        Some(AmplitudesKind::Deterministic) => Amplitudes::Deterministic,
+        _ => Amplitudes::Random,
     };
     Some(Road {
-        friction_scale: friction?,
+        friction_scale,
         spec: Some(spec),
-        class,
+        class: c.class,
     })
 }
 
@@ -978,30 +857,34 @@ fn resolved_road(r: &Road, spec: Option<&RoadSpec>) -> RoadFile {
     }
 }
 
-struct Rollover {
-    angle_deg: f64,
-    follow: bool,
-    ttr_warning_s: f64,
-}
+rollover_table! { checked_struct [
+    /// The checked `[rollover]` (`angle_deg` and `follow` with their defaults filled in).
+    struct Rollover: RolloverFile => Params<f64>;
+] }
 
 fn rollover(r: Option<&RolloverFile>, ck: &mut Ck) -> Option<Rollover> {
-    let angle = r.and_then(|r| r.angle_deg).unwrap_or(0.0);
-    let angle = if angle == 0.0 {
-        Some(0.0)
-    } else {
-        ck.check("rollover.angle_deg", angle, Rule::OpenClosed(0.0, 180.0))
+    let empty = RolloverFile {
+        angle_deg: None,
+        follow: None,
+        ttr_warning_s: None,
     };
-    let ttr = ck.opt(
-        "rollover.ttr_warning_s",
-        r.and_then(|r| r.ttr_warning_s),
-        defaults::TTR_WARNING_S,
-        Rule::Positive,
-    );
-    Some(Rollover {
-        angle_deg: angle?,
-        follow: r.and_then(|r| r.follow).unwrap_or(false),
-        ttr_warning_s: ttr?,
+    let r = r.unwrap_or(&empty);
+    let mut angle = None;
+    let mut c = Rollover::check(r, ck, &|n| format!("rollover.{n}"), &mut |name, ck| {
+        if name == "angle_deg" {
+            // 0 (the default) selects the static tip angle.
+            let a = r.angle_deg.unwrap_or(0.0);
+            angle = if a == 0.0 {
+                Some(0.0)
+            } else {
+                ck.check("rollover.angle_deg", a, ROLLOVER_ANGLE_RULE)
+            };
+        }
     })
+    .ok()?;
+    c.angle_deg = Some(angle?);
+    c.follow = Some(r.follow.unwrap_or(false));
+    Some(c)
 }
 
 curb_table! { checked_struct [
