@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use rollsweep::bench::dt_study;
+use rollsweep::bench::dt_study::{self, DtStudy};
 use rollsweep::report::csv_out::num;
 use rollsweep::sweep::progress::count;
 
@@ -65,7 +65,85 @@ pub fn run(a: Args) -> Result<ExitCode, Error> {
             serde_json::to_string_pretty(&study).map_err(|e| Error::Failed(e.to_string()))?
         );
     } else {
-        print!("{}", dt_study::table(&study));
+        print!("{}", table(&study));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// A time step in ms, to the ns.
+fn ms(dt_s: f64) -> String {
+    num((dt_s * 1e3 * 1e6).round() / 1e6)
+}
+
+/// The study as the table `converge` prints.
+fn table(s: &DtStudy) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{}: {} runs per step, CPU f64, shipped dt {} ms",
+        s.scenario,
+        s.runs,
+        ms(s.shipped_dt_s)
+    );
+    let _ = writeln!(
+        out,
+        "{:>8}  {:>9}  {:>5}  {:>5}  {:>5}  {:>11}  {:>8}  {:>10}  {:>7}",
+        "dt_ms", "max|LTR|", "roll", "undec", "fail", "ΔLTR_%", "Δverdict", "Δt_roll_s", "ok"
+    );
+    for r in &s.rows {
+        if let Some(why) = &r.refused {
+            let _ = writeln!(out, "{:>8}  refused: {why}", ms(r.dt_s));
+            continue;
+        }
+        let (dl, dv, dt) = match &r.vs_finer {
+            Some(c) => (
+                format!("{:.4}", c.ltr_change_pct),
+                c.verdict_changes.to_string(),
+                c.rollover_time_change_s
+                    .map_or("-".to_string(), |t| format!("{t:.4}")),
+            ),
+            None => ("-".into(), "-".into(), "-".into()),
+        };
+        let _ = writeln!(
+            out,
+            "{:>8}  {:>9.5}  {:>5}  {:>5}  {:>5}  {:>11}  {:>8}  {:>10}  {:>7}",
+            ms(r.dt_s),
+            r.ltr_max,
+            r.rollovers,
+            r.undecided,
+            r.failed,
+            dl,
+            dv,
+            dt,
+            if r.qualifies { "yes" } else { "-" }
+        );
+    }
+    for r in &s.rows {
+        let Some(c) = &r.vs_finer else { continue };
+        for x in &c.changed {
+            let axes: String = x.axes.iter().map(|v| format!(", {v}")).collect();
+            let _ = writeln!(
+                out,
+                "  verdict changed at {} ms (vs {} ms): run {} ({} m/s, {}°{axes}): {} → {}",
+                ms(r.dt_s),
+                ms(c.finer_dt_s),
+                x.run,
+                x.speed_mps,
+                x.swa_deg,
+                x.finer,
+                x.this
+            );
+        }
+    }
+    let _ = writeln!(out, "rule: {}", s.rule);
+    match s.recommended_dt_s {
+        Some(dt) => {
+            let _ = writeln!(out, "recommended dt: {} ms", ms(dt));
+        }
+        None => {
+            let _ = writeln!(out, "recommended dt: none of the steps qualifies");
+        }
+    }
+    out
 }
