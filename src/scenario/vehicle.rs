@@ -325,10 +325,10 @@ fn tire_coeffs(
             ck.check(&format!("tire.{name}"), x, Rule::Any);
         }
     }
-    if ck.count() > start {
+    // No base without a message above.
+    let Some(mut c) = base.filter(|_| ck.count() == start) else {
         return (None, None);
-    }
-    let mut c = base.expect("checked");
+    };
     t.apply_to(&mut c);
     // Ranges the Magic Formula needs (as the `.tir` reader checks them).
     let given = |name: &str| {
