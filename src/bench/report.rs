@@ -101,7 +101,7 @@ pub struct BenchReport {
     pub fixed: FixedCosts,
     /// What cpu-simd's lanes did in its timed calls, per vehicle count (empty without cpu-simd).
     pub simd_lanes: Vec<SimdLanes>,
-    /// Issue 12's CPU targets judged on this run's rows.
+    /// The bench targets of the vectorized CPU path, judged on this run's rows.
     pub targets: Targets,
 }
 
@@ -125,13 +125,14 @@ pub struct SimdLanes {
     pub lane_occupancy: f64,
 }
 
-/// Issue 12's targets for the vectorized CPU path, judged on this run (benchmarks, not timed
-/// tests: the numbers depend on the machine and its load, printed beside them).
+/// The bench targets for the vectorized CPU path (README *Benchmarks*), judged on this run
+/// (benchmarks, not timed tests: the numbers depend on the machine and its load, printed beside
+/// them).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Targets {
     /// Wanted: cpu-simd vehicle-steps/s over cpu-f64's in the same run.
     pub simd_vs_cpu_f64_wanted: f64,
-    /// Wanted: cpu-simd's fraction of the f32 peak (the issue asks it on the car model).
+    /// Wanted: cpu-simd's fraction of the f32 peak (judged on the car model).
     pub simd_fraction_of_peak_wanted: f64,
     /// Per vehicle count with a cpu-simd row.
     pub rows: Vec<TargetRow>,
@@ -149,9 +150,9 @@ pub struct TargetRow {
     pub simd_fraction_of_peak_met: bool,
 }
 
-/// cpu-simd at least 10× the f64 reference (issue 12, *Targets*).
+/// cpu-simd at least 10× the f64 reference (a bench target: README *Benchmarks*).
 pub const TARGET_SIMD_VS_F64: f64 = 10.0;
-/// cpu-simd at least 25 % of the f32 peak on the car (issue 12, *Targets*).
+/// cpu-simd at least 25 % of the f32 peak on the car (a bench target: README *Benchmarks*).
 pub const TARGET_SIMD_FRACTION_OF_PEAK: f64 = 0.25;
 
 impl Targets {

@@ -1,4 +1,4 @@
-//! Issue 10 item 6: every bundled scenario, at its shipped values, has cells that roll over and
+//! Every bundled scenario, at its shipped values, has cells that roll over and
 //! cells that do not. Cheap: per grid scenario the fastest speed at four amplitudes spread over the
 //! grid (at the last value of any further axis) and the slowest speed at the smallest amplitude (at
 //! the first value of any further axis), one sample each, on the CPU (f64); per scenario with one

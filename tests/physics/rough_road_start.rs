@@ -184,7 +184,7 @@ fn the_settle_finds_the_physical_equilibrium_on_a_rougher_road() {
     }
 }
 
-/// The settle's cost per run on every bundled scenario (issue 12 item 4), counted, not timed:
+/// The settle's cost per run on every bundled scenario (it must be cheap), counted, not timed:
 /// one run per cell, each started as a sweep starts it (`settle_on_road` on the run's own
 /// parameters and road). Flat roads need no settle; on the rough roads a settle must stay a
 /// few steps' worth of model evaluations (a step is 4), not the ≈ 250 steps of the old Newton.

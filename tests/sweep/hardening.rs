@@ -1,5 +1,6 @@
-//! Issue 13, through the binary: every output path safe, every input bounded, every shard cheap.
-//! One test per item of the issue's list (the numbers below are the issue's).
+//! Hardening, through the binary: every output path safe, every input bounded, every shard cheap.
+//! One test per defect found by trying broken inputs, signals, kills and full disks (the numbers
+//! below are those of the defects as found).
 
 use crate::support as sweep_support;
 

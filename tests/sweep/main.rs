@@ -1,6 +1,6 @@
 //! Sweeps and what is computed from them: bad sweep specifications, determinism across threads,
 //! chunks and shards, sampled distributions, bounded memory, non-finite runs, progress, resume,
-//! merge, the hardening list of issue 13, and the response surface (least squares, logistic,
+//! merge, hardening (bounded inputs, safe output paths, truncated shards), and the response surface (least squares, logistic,
 //! censored, threshold solver, replicates, the heavy-duty study end to end).
 //!
 //! One module per former test binary (`tests/sweep/NAME.rs`); a test keeps its name, as
