@@ -52,9 +52,10 @@
 //! new table joins the generated struct, the parameter reference and its consistency tests by
 //! one line there.
 //!
-//! Not declared here yet (raw struct in `file.rs`, checks in `validate.rs`, sweep entries by hand
-//! in `scenario_fields()`, their words declared by hand in `params.rs`): `[road]`, `[maneuver]`,
-//! `[rollover]`, and the lists `[grid]` and `[sampling]`.
+//! `[maneuver]` and `[road]` are tables with kinds: a line's `KIND` may be
+//! `by_kind(|k| match k { … })`, a closure from the section's kind to a `scenario::table::Use`
+//! (the kind's use and default of the field; `scenario::table`'s docs). Not declared here (they
+//! hold no `Params` words): the lists `[grid]` and `[sampling]`.
 
 /// Every table: `TABLE "TOML path" => STRUCT;` with `STRUCT` the struct of its slots (`Params` or
 /// `AxleParams`), in the order of the parameter reference. `all_tables! { GENERATOR [HEAD] }`
@@ -67,6 +68,9 @@ macro_rules! all_tables {
             suspension_table "axle[i].suspension" => AxleParams;
             initial_table "initial" => Params;
             speed_table "speed" => Params;
+            maneuver_table "maneuver" => Params;
+            road_table "road" => Params;
+            rollover_table "rollover" => Params;
             curb_table "curb" => Params;
             simulation_table "simulation" => Params;
         }
@@ -316,3 +320,161 @@ macro_rules! simulation_table {
     };
 }
 pub(crate) use simulation_table;
+
+/// The `[maneuver]` table: the steering input. Its fields depend on the `kind`.
+macro_rules! maneuver_table {
+    ($then:ident [$($head:tt)*]) => {
+        $then! { [$($head)*]
+            /// `ramp_hold`, `j_turn`, `fishhook`, `sine_dwell`, `table` or `none`. Required.
+            // By hand before the table: every other field depends on it, and its absence has
+            // its own messages (validate.rs `scenario`); the word is the kind's code.
+            #[word = " The kind's code (`params::maneuver_kind`)."]
+            kind: ManeuverKind, "-", Rule::Any, by_hand => maneuver_kind, no_sweep;
+            /// Time the steering input starts, s, ≥ 0 (not for `table`, `none`). Default 1.0.
+            // The hook adds: before the end of the simulation.
+            start_s: f64, "s", Rule::NonNegative, by_kind(|k| match k {
+                ManeuverKind::Table | ManeuverKind::None => Use::Unused,
+                _ => Use::Default(defaults::STEER_START_S),
+            }) => steer_start_s, sweep;
+            /// Steering-wheel rate, deg/s, > 0 (`ramp_hold`, `j_turn`, `fishhook`). Default: J-turn 1000,
+            /// fishhook 720; `ramp_hold` needs `rate_dps` or `ramp_time_s`.
+            // By hand for ramp_hold and j_turn: exclusive with ramp_time_s (word 0 with it).
+            rate_dps: f64, "deg/s", Rule::Positive, by_kind(|k| match k {
+                ManeuverKind::RampHold | ManeuverKind::JTurn => Use::Hand,
+                ManeuverKind::Fishhook => Use::Default(defaults::FISHHOOK_RATE_DPS),
+                _ => Use::Unused,
+            }) => steer_rate_rps * DEG, sweep;
+            /// Ramp duration, s, > 0 (`ramp_hold`, `j_turn`): the rate is |amplitude| / `ramp_time_s`, so
+            /// every cell ramps over the same time. Exclusive with `rate_dps`.
+            // Checked with rate_dps, at its place; no word (the rate of each cell follows from it).
+            ramp_time_s: f64, "s", Rule::Positive, by_kind(|k| match k {
+                ManeuverKind::RampHold | ManeuverKind::JTurn => Use::Hand,
+                _ => Use::Unused,
+            }) => none, no_sweep;
+            /// Sine-with-dwell frequency, Hz, > 0 (`sine_dwell`). Default 0.7.
+            frequency_hz: f64, "Hz", Rule::Positive, by_kind(|k| match k {
+                ManeuverKind::SineDwell => Use::Default(defaults::SINE_FREQUENCY_HZ),
+                _ => Use::Unused,
+            }) => sine_frequency_hz, sweep;
+            /// Hold time, s, ≥ 0: sine-with-dwell dwell (default 0.5) or fishhook counter-steer hold
+            /// (default 3.0).
+            dwell_s: f64, "s", Rule::NonNegative, by_kind(|k| match k {
+                ManeuverKind::SineDwell => Use::Default(defaults::SINE_DWELL_S),
+                ManeuverKind::Fishhook => Use::Default(defaults::FISHHOOK_DWELL_S),
+                _ => Use::Unused,
+            }) => dwell_s, sweep;
+            /// Fishhook: roll rate, deg/s, > 0, under which the reversal starts once the first steer is
+            /// held. Default 1.5.
+            reversal_roll_rate_dps: f64, "deg/s", Rule::Positive, by_kind(|k| match k {
+                ManeuverKind::Fishhook => Use::Default(defaults::FISHHOOK_REVERSAL_ROLL_RATE_DPS),
+                _ => Use::Unused,
+            }) => fishhook_reversal_roll_rate_rps * DEG, sweep;
+            /// `table`: rows `[t_s, swa_deg]`, 2 to 16 rows, times ≥ 0 and strictly increasing, angles
+            /// within the vehicle's `swa_max_deg`. Required for `table`.
+            // Rows, not a number: checked by the hook (validate.rs `steering_table`), written into
+            // the table words (`table_len`, `table_t_s`, `table_swa_rad`) by hand.
+            table: SteeringRows, "-", Rule::Any, by_kind(|k| match k {
+                ManeuverKind::Table => Use::Hand,
+                _ => Use::Unused,
+            }) => none, no_sweep;
+        }
+    };
+}
+pub(crate) use maneuver_table;
+
+/// The `[road]` table: the road under the tires. Its fields but `friction_scale` are `iso8608`'s.
+macro_rules! road_table {
+    ($then:ident [$($head:tt)*]) => {
+        $then! { [$($head)*]
+            /// `flat` or `iso8608`. Default `flat`.
+            // By hand before the table (the other fields depend on it); no word of its own.
+            kind: RoadKind, "-", Rule::Any, by_hand => none, no_sweep;
+            // The iso8608 fields below are the road spec's (`model::road::RoadSpec`, validated
+            // once the vehicle's track is known), not `Params` words: slot `none`.
+            /// ISO 8608 class `A`…`H` (`iso8608`; exclusive with `gd_n0_m3`). Default `C`.
+            // An enum, exclusive with gd_n0_m3: both by the hook at gd_n0_m3's place.
+            class: RoadClass, "-", Rule::Any, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Hand,
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// Displacement PSD at n0 = 0.1 cycles/m, m³, ≥ 0 (`iso8608`; exclusive with `class`).
+            // Its sweep paths (road.gd_n0_m3, road.roughness_scale) set the per-run road spec
+            // (param_path.rs).
+            gd_n0_m3: f64, "m³", Rule::NonNegative, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Hand,
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// PSD slope w, > 0 (`iso8608`). Default 2.
+            waviness: f64, "-", Rule::Positive, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Default(ISO_WAVINESS),
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// Road period, m, > 0 (`iso8608`; a longer run wraps). Default 409.6.
+            length_m: f64, "m", Rule::Positive, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Default(defaults::ROAD_LENGTH_M),
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// Grid spacing, m, > 0 (`iso8608`). Default 0.1.
+            dx_m: f64, "m", Rule::Positive, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Default(defaults::ROAD_DX_M),
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// Lowest spatial frequency with roughness, cycles/m (`iso8608`). Default 0.011.
+            n_min_cycles_per_m: f64, "cycles/m", Rule::Positive, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Default(DEFAULT_N_MIN),
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// Highest spatial frequency with roughness, cycles/m, ≤ 1/(2·dx) (`iso8608`). Default 2.83.
+            n_max_cycles_per_m: f64, "cycles/m", Rule::Positive, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Default(DEFAULT_N_MAX),
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// `independent`, `identical` or `coherent` (`iso8608`). Default `independent`.
+            // An enum: the hook fills its default.
+            coherence: CoherenceKind, "-", Rule::Any, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Hand,
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// Track distance of `coherent` tracks, m, > 0. Default: the vehicle's load-weighted track.
+            // By the hook: used only with coherence = "coherent" (a kind within the kind).
+            coherence_track_m: f64, "m", Rule::Positive, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Hand,
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// `random` or `deterministic` (`iso8608`). Default `random`.
+            // An enum: the hook fills its default.
+            amplitudes: AmplitudesKind, "-", Rule::Any, by_kind(|k| match k {
+                RoadKind::Iso8608 => Use::Hand,
+                RoadKind::Flat => Use::Unused,
+            }) => none, no_sweep;
+            /// Road friction scaling μ_road / μ_tire applied to the tire's friction, > 0. Default 1.
+            // By hand before the table, so its message comes first, with a hint appended
+            // (validate.rs `road`); every kind uses it.
+            friction_scale: f64, "-", Rule::Positive, by_hand => road_friction_scale, sweep;
+        }
+    };
+}
+pub(crate) use road_table;
+
+/// The `[rollover]` table: when a run counts as rolled over.
+macro_rules! rollover_table {
+    ($then:ident [$($head:tt)*]) => {
+        $then! { [$($head)*]
+            /// Rollover roll angle, deg, 0 < · ≤ 180; 0 selects the vehicle's static tip angle
+            /// atan(T/(2h)). Default 0.
+            // By hand: 0 is allowed besides the rule's range (it means the static tip angle),
+            // which no `Rule` says in its message.
+            #[word = " 0 selects the static tip angle (the CG over the outer contact line)."]
+            angle_deg: f64, "deg", ROLLOVER_ANGLE_RULE, by_hand => rollover_angle_rad * DEG, no_sweep;
+            /// Follow the rollover with the free-body contact model (quarter turns counted) instead of
+            /// freezing the run. Default false.
+            // A bool: its word is 1 or 0, by hand.
+            #[word = " 1: follow the rollover with the free-body contact model; 0: freeze at rollover."]
+            follow: bool, "-", Rule::Any, by_hand => follow_rollover, no_sweep;
+            /// Time-to-rollover warning level, s, > 0: a run's TTR warning (`runs.csv` `ttr_lead_s`) is
+            /// the first time its predicted time to rollover falls below it. Default 1.
+            ttr_warning_s: f64, "s", Rule::Positive, default(defaults::TTR_WARNING_S) => ttr_warning_s, no_sweep;
+        }
+    };
+}
+pub(crate) use rollover_table;

@@ -11,8 +11,8 @@
 //! Frames and signs follow ISO 8855: x forward, y left, z up, roll positive right side down.
 
 use crate::model::param_tables::{
-    all_tables, axle_table, body_table, curb_table, initial_table, simulation_table, speed_table,
-    suspension_table,
+    all_tables, axle_table, body_table, curb_table, initial_table, maneuver_table, road_table,
+    rollover_table, simulation_table, speed_table, suspension_table,
 };
 use crate::model::tire::TireCoeffs;
 use crate::model::Real;
@@ -193,6 +193,9 @@ macro_rules! kind_doc {
     (by_hand) => {
         " (checked and written by hand in `scenario`)."
     };
+    (by_kind) => {
+        " (used by the table's kinds that its line names; 0 where the kind does not use it)."
+    };
 }
 
 table_struct! {
@@ -258,42 +261,20 @@ pub struct Params<R> {
     pub init_speed_mps: R,
     /// 1 when a curb exists.
     pub curb_active: R,
-    // ---- [road] ----
-    /// Road friction scaling μ_road/μ_nominal applied to the tire's μ (0: frictionless).
-    pub road_friction_scale: R,
+    // ---- [road] (the words its table lines do not write) ----
     /// Road period length, m (0: flat road).
     pub road_length_m: R,
     /// Road sample spacing, m.
     pub road_dx_m: R,
-    // ---- [maneuver] ----
-    /// Steering input kind (`maneuver_kind`).
-    pub maneuver_kind: R,
+    // ---- [maneuver] (the words its table lines do not write) ----
     /// Steering-wheel amplitude of this run, rad.
     pub swa_amplitude_rad: R,
-    /// Time the steering input starts, s.
-    pub steer_start_s: R,
-    /// Steering-wheel rate of ramps (ramp-and-hold, J-turn, fishhook), rad/s.
-    pub steer_rate_rps: R,
-    /// Sine-with-dwell frequency, Hz.
-    pub sine_frequency_hz: R,
-    /// Sine-with-dwell dwell time / fishhook counter-steer hold time, s.
-    pub dwell_s: R,
-    /// Fishhook: roll rate under which the reversal starts once the first steer is held, rad/s.
-    pub fishhook_reversal_roll_rate_rps: R,
     /// Number of entries of the steering table in use.
     pub table_len: R,
     /// Steering table times, s.
     pub table_t_s: [R; MAX_TABLE],
     /// Steering table steering-wheel angles, rad.
     pub table_swa_rad: [R; MAX_TABLE],
-    // ---- [rollover] ----
-    /// Rollover angle, rad; 0 selects the static tip angle (CG over the outer contact line).
-    pub rollover_angle_rad: R,
-    /// 1: follow the rollover with the free-body contact model; 0: freeze at rollover.
-    pub follow_rollover: R,
-    /// Time-to-rollover warning level, s: the run's TTR warning is the first time its predicted
-    /// time to rollover ([`crate::model::run::time_to_rollover`]) falls below this.
-    pub ttr_warning_s: R,
     // ---- derived by `finalize` ----
     /// Total mass, kg.
     pub total_mass_kg: R,

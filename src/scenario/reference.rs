@@ -9,12 +9,14 @@ use std::fmt::Write;
 use crate::model::param_tables::all_tables;
 use crate::model::tire::{pac2002_table, TireCoeff, TIRE_COEFFS};
 use crate::scenario::check::Rule;
-use crate::scenario::common::{INITIAL_LATERAL_SPEED_RULE, INITIAL_ROLL_RATE_RULE};
+use crate::scenario::common::{
+    INITIAL_LATERAL_SPEED_RULE, INITIAL_ROLL_RATE_RULE, ROLLOVER_ANGLE_RULE,
+};
 use crate::scenario::file::defaults;
 use crate::scenario::param_path::known_paths;
 use crate::scenario::table::{
-    axle_table, body_table, curb_table, initial_table, reference_rows, simulation_table,
-    speed_table, suspension_table,
+    axle_table, body_table, curb_table, initial_table, maneuver_table, reference_rows, road_table,
+    rollover_table, simulation_table, speed_table, suspension_table,
 };
 
 /// One table line, as the reference shows it.
@@ -85,6 +87,7 @@ fn row_text(path: &str, strukt: &str, r: &RefRow) -> String {
         ("required", _) => "required".into(),
         ("derived", _) => "derived".into(),
         ("off", _) => "0 (off)".into(),
+        ("by_kind", _) => "per kind".into(),
         _ => "by hand".into(),
     };
     let sweep = match sweep_path(path, r.name) {
@@ -128,11 +131,12 @@ fn parameter_reference() -> String {
          CONTRIBUTING.md *Adding a parameter*), in file order: its TOML path (`axle[i]` is any \
          `[[axle]]`, 0-based), unit, rule (every number must also be finite), default \
          (`required`; a number; `derived`: computed from other fields when absent, as the \
-         meaning says; `0 (off)`: a feature that is off unless given; `by hand`: see the \
+         meaning says; `0 (off)`: a feature that is off unless given; `per kind`: as the section's `kind` says in \
+         the meaning; `by hand`: see the \
          meaning), whether it is a sweep path (grid axes, sampled parameters; `axle[*]` for \
          every axle), and the `Params`/`AxleParams` word it writes (`–`: none of its own). \
-         The sections without a table — the top level, `[grid]`, `[maneuver]`, `[road]`, \
-         `[rollover]`, `[[grid.axis]]`, `[sampling]` and the `[tire]` file/preset choice — are \
+         The sections without a table — the top level, `[grid]`, \
+         `[[grid.axis]]`, `[sampling]` and the `[tire]` file/preset choice — are \
          in [scenario.md](scenario.md), with the rules across fields and the parameter paths.\n",
     );
     for (path, strukt, rows) in tables() {

@@ -13,6 +13,7 @@
 //!   in declaration order, with a hook that runs the `by_hand` checks at their place), its
 //!   `assign` into `Params`, and `resolved` (the raw struct with the defaults filled in, for the
 //!   `check` echo and the sweep nominals);
+//! - [`kinded_struct!`] (in `validate.rs`): the same for a table with kinds;
 //! - [`field_list!`] (in `fields.rs`): the sweepable fields (name, unit, rule, slot offset, factor),
 //!   the vehicle tables' and those of `scenario_fields()`;
 //! - [`reference_rows!`] (in `reference.rs`, with `all_tables!`): one row per line for the
@@ -20,16 +21,48 @@
 //!
 //! The `Params`/`AxleParams` words themselves are generated in `model::params` (`table_struct!`).
 //!
-//! The sweep nominals of a declared table's paths are its resolved values, read with `number`
-//! (`param_path.rs`): the resolved vehicle's tables, and the resolved scenario's `[initial]`,
-//! `[speed]`, `[curb]` and `[simulation]`.
+//! The sweep nominals of a table's paths are its resolved values, read with `number`
+//! (`param_path.rs`): the resolved vehicle's tables, and the resolved scenario's.
+//!
+//! # Tables with kinds
+//!
+//! In `[maneuver]` and `[road]` a `kind` (by hand, before the table: every other field depends on
+//! it) decides which fields are used and their defaults. Such a line's `KIND` is
+//! `by_kind(|k| match k { … })`, a closure from the kind to a [`Use`]: `Unused` (a value given is
+//! refused: "not used by maneuver kind "…"; remove it"; the checked field is `None`, the word 0),
+//! `Default(x)` (a number: absent = `x`, checked against the line's rule) or `Hand` (checked by
+//! the hook at its place). [`kinded_struct!`] checks the refused fields first, then the used ones
+//! in declaration order, calling the hook after each (with the checked struct so far) for the
+//! `Hand` fields and the rules across fields: `maneuver.start_s` before `t_end_s`, `rate_dps`
+//! exclusive with `ramp_time_s` (j-turn default 1000, ramp-hold requires one), the steering
+//! `table` rows, `road.class` exclusive with `gd_n0_m3`, the enums' defaults, and
+//! `coherence_track_m`, used only with `coherence = "coherent"` (a kind within the kind).
+//!
+//! What is not one line, and why:
+//!
+//! - `road.friction_scale` is a line (`by_hand`), but it is checked before the kind's fields, so
+//!   its message comes first as it always has, and its message gets a hint appended.
+//! - The `[road]` spec fields are not `Params` words (slot `none`): they make the road spec
+//!   (`model::road::RoadSpec`), validated once the vehicle's track is known and resolved from it.
+//! - `rollover.angle_deg`: 0 (the default, the static tip angle) is allowed besides the rule's
+//!   range (0, 180], which no [`Rule`] says in its message: `by_hand`.
+//! - `[grid]` and `[sampling]` (`file.rs`, checked in `validate.rs` and `sweep_spec.rs`) are not
+//!   tables in this form: they hold no `Params` words and no sweep paths. The grid's values are
+//!   lists (or ranges) that make the cells; `[[grid.axis]]` and `[[sampling.param]]` name their
+//!   parameter by path and take their rules and units from it. A `[[sampling.param]]`'s `dist`
+//!   picks its numbers as a kind does, but those checks follow the check of its `param` path and
+//!   come before that of its column `name`, so a `kinded_struct!` (refused fields first) would
+//!   reorder the messages; it stays by hand (`sweep_spec.rs` `distribution`).
 //!
 //! Adding a number with a single rule to a declared table is one line in its table; see
 //! CONTRIBUTING.md.
+//!
+//! [`Use`]: crate::scenario::table::Use
+//! [`Rule`]: crate::scenario::check::Rule
 
 pub(crate) use crate::model::param_tables::{
-    axle_table, body_table, curb_table, initial_table, simulation_table, speed_table,
-    suspension_table,
+    axle_table, body_table, curb_table, initial_table, maneuver_table, road_table, rollover_table,
+    simulation_table, speed_table, suspension_table,
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -155,7 +188,7 @@ macro_rules! reference_rows {
             unit: $unit,
             rule: $rule,
             kind: stringify!($kind),
-            default: None $(.or(Some($dflt)))?,
+            default: $crate::scenario::table::ref_default!($kind $(($dflt))?),
             slot: stringify!($slot),
             factor: stringify!($($a)?),
             sweep: stringify!($sweep) == "sweep",
@@ -166,6 +199,20 @@ macro_rules! reference_rows {
 }
 #[cfg(test)]
 pub(crate) use reference_rows;
+
+/// A reference row's default: the `default(EXPR)` value; none for the other kinds (a
+/// `by_kind` line's defaults depend on the kind, and its doc says them).
+#[cfg(test)]
+macro_rules! ref_default {
+    (default($e:expr)) => {
+        Some($e)
+    };
+    ($kind:ident $(($e:expr))?) => {
+        None
+    };
+}
+#[cfg(test)]
+pub(crate) use ref_default;
 
 // Per-line helpers of the generators.
 
@@ -428,5 +475,360 @@ mod tests {
         for x in [0.0, 1.0, -37.5, 89.999, 1.5, 5.0, 1000.0] {
             assert_eq!((DEG * x).to_bits(), x.to_radians().to_bits());
         }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tables with kinds: `[maneuver]`, `[road]`; and `[rollover]`
+// ---------------------------------------------------------------------------------------------
+
+/// How one kind of a table with kinds (`[maneuver]`'s `kind`, `[road]`'s `kind`) uses a field:
+/// the value of a line's `by_kind(|k| …)` column for kind `k`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Use {
+    /// Not used: a value given is refused (`not used by … kind "…"; remove it`), the checked
+    /// field is `None` and its word 0.
+    Unused,
+    /// Used; absent = this value; checked against the line's rule (numbers only).
+    Default(f64),
+    /// Used; checked by the hook at the field's place.
+    Hand,
+}
+
+/// `TABLE! { kinded_struct [ATTRS struct Checked: Raw => Params; kind KindType;] }`: the checked
+/// struct of a table whose fields depend on a kind (every line `by_kind(|k| …)` or `by_hand`;
+/// every checked field an `Option`, `None` where the kind does not use it), with
+///
+/// - `check(raw, kind, ck, at, why, hook)`: first every field the kind does not use but the
+///   file gives (`not used {why}; remove it`), then, in declaration order, every used field:
+///   its default and rule for `Use::Default`, then `hook(name, &mut checked, ck)`, which checks
+///   the `Use::Hand` and `by_hand` fields (and fills them in) and adds rules across fields;
+///   `None` if a message was added;
+/// - `rule(name)`: the line's rule, for the hook;
+/// - `assign`: the words of the `by_kind` fields with a slot (0 where the kind does not use
+///   them); `resolved`: the raw struct with the checked values.
+///
+/// Needs `Ck`, `Rule` and `Use` in scope.
+macro_rules! kinded_struct {
+    ([$(#[$m:meta])* struct $checked:ident: $raw:ident => $params:ty; kind $kty:ty;]
+     $( $(#[doc = $doc:literal])* $(#[word = $w:literal])* $name:ident : $ty:tt, $unit:literal,
+        $rule:expr, $kind:ident $(($use:expr))? => $slot:ident $(* $a:tt)?, $sweep:ident; )*) => {
+        $(#[$m])*
+        pub(crate) struct $checked {
+            $( $(#[doc = $doc])* pub(crate) $name: Option<$ty>, )*
+        }
+
+        impl $checked {
+            /// The rule of field `name` (`Rule::Any` for an unknown name).
+            #[allow(dead_code)]
+            pub(crate) fn rule(name: &str) -> Rule {
+                match name {
+                    $( stringify!($name) => $rule, )*
+                    _ => Rule::Any,
+                }
+            }
+
+            /// Checks `raw` for `kind` (see [`kinded_struct!`]); the path of field `n` is `at(n)`.
+            pub(crate) fn check(
+                raw: &$raw,
+                kind: $kty,
+                ck: &mut Ck,
+                at: &dyn Fn(&str) -> String,
+                why: &str,
+                hook: &mut dyn FnMut(&'static str, &mut $checked, &mut Ck),
+            ) -> Option<$checked> {
+                let start = ck.count();
+                $( $crate::scenario::table::kind_unused!(
+                    raw.$name, ck, at(stringify!($name)), why, kind, $kind $(($use))?
+                ); )*
+                let mut out = $checked { $( $name: None, )* };
+                $( $crate::scenario::table::kind_check!(
+                    $ty, out, $name, raw.$name, ck, at(stringify!($name)), $rule, kind, hook,
+                    $kind $(($use))?
+                ); )*
+                (ck.count() == start).then_some(out)
+            }
+
+            /// Writes the `by_kind` fields that have a slot into `p` (0 where not used).
+            #[allow(dead_code, unused_variables)]
+            pub(crate) fn assign(&self, p: &mut $params) {
+                $( $crate::scenario::table::kind_assign!(p, self.$name, $kind, $slot $(* $a)?); )*
+            }
+
+            /// The raw struct with the checked values.
+            #[allow(dead_code)]
+            pub(crate) fn resolved(&self) -> $raw {
+                $raw { $( $name: self.$name.clone(), )* }
+            }
+        }
+    };
+}
+pub(crate) use kinded_struct;
+
+macro_rules! kind_unused {
+    ($v:expr, $ck:ident, $path:expr, $why:ident, $k:ident, by_kind($use:expr)) => {
+        if ($use)($k) == $crate::scenario::table::Use::Unused {
+            $ck.unused(&$path, &$v, $why);
+        }
+    };
+    ($v:expr, $ck:ident, $path:expr, $why:ident, $k:ident, by_hand) => {};
+}
+pub(crate) use kind_unused;
+
+macro_rules! kind_check {
+    (f64, $out:ident, $name:ident, $v:expr, $ck:ident, $path:expr, $rule:expr, $k:ident,
+     $hook:ident, by_kind($use:expr)) => {
+        match ($use)($k) {
+            $crate::scenario::table::Use::Unused => {}
+            u => {
+                if let $crate::scenario::table::Use::Default(d) = u {
+                    $out.$name = $ck.opt(&$path, $v, d, $rule);
+                }
+                $hook(stringify!($name), &mut $out, $ck);
+            }
+        }
+    };
+    ($ty:tt, $out:ident, $name:ident, $v:expr, $ck:ident, $path:expr, $rule:expr, $k:ident,
+     $hook:ident, by_kind($use:expr)) => {
+        // Not a number: used means checked by the hook.
+        match ($use)($k) {
+            $crate::scenario::table::Use::Unused => {}
+            u => {
+                debug_assert_eq!(
+                    u,
+                    $crate::scenario::table::Use::Hand,
+                    "{} is not a number",
+                    stringify!($name)
+                );
+                $hook(stringify!($name), &mut $out, $ck);
+            }
+        }
+    };
+    ($ty:tt, $out:ident, $name:ident, $v:expr, $ck:ident, $path:expr, $rule:expr, $k:ident,
+     $hook:ident, by_hand) => {
+        $hook(stringify!($name), &mut $out, $ck);
+    };
+}
+pub(crate) use kind_check;
+
+macro_rules! kind_assign {
+    ($p:ident, $v:expr, by_hand, $($slot:tt)*) => {};
+    ($p:ident, $v:expr, by_kind, none) => {};
+    ($p:ident, $v:expr, by_kind, $slot:ident) => {
+        $p.$slot = $v.unwrap_or(0.0);
+    };
+    ($p:ident, $v:expr, by_kind, $slot:ident * $a:tt) => {
+        $p.$slot = $a * $v.unwrap_or(0.0);
+    };
+}
+pub(crate) use kind_assign;
+
+#[cfg(test)]
+mod kinded_tests {
+    use crate::model::params::Params;
+    use crate::scenario::check::{Ck, Rule};
+    use crate::scenario::file::{ManeuverFile, ManeuverKind, RoadFile, RoadKind};
+    use crate::scenario::validate::{Maneuver, RoadTable};
+
+    fn maneuver() -> ManeuverFile {
+        ManeuverFile {
+            kind: None,
+            start_s: None,
+            rate_dps: None,
+            ramp_time_s: None,
+            frequency_hz: None,
+            dwell_s: None,
+            reversal_roll_rate_dps: None,
+            table: None,
+        }
+    }
+
+    fn messages(ck: &Ck) -> Vec<(&str, &str)> {
+        ck.errs
+            .iter()
+            .map(|v| (v.field.as_str(), v.reason.as_str()))
+            .collect()
+    }
+
+    #[test]
+    fn a_kind_gets_its_defaults_and_leaves_the_other_fields_unset() {
+        let mut ck = Ck::new("s.toml", "");
+        let mut hooked = Vec::new();
+        let m = Maneuver::check(
+            &maneuver(),
+            ManeuverKind::Fishhook,
+            &mut ck,
+            &|n| format!("maneuver.{n}"),
+            "by maneuver kind \"fishhook\"",
+            &mut |name, _, _| hooked.push(name),
+        )
+        .unwrap_or_else(|| panic!("a valid fishhook refused: {:?}", ck.errs));
+        assert_eq!(m.start_s, Some(1.0));
+        assert_eq!(m.rate_dps, Some(720.0));
+        assert_eq!(m.dwell_s, Some(3.0));
+        assert_eq!(m.reversal_roll_rate_dps, Some(1.5));
+        assert_eq!(
+            (m.ramp_time_s, m.frequency_hz, &m.table),
+            (None, None, &None)
+        );
+        // The hook runs at the place of every field the kind uses, and of the `by_hand` kind.
+        assert_eq!(
+            hooked,
+            [
+                "kind",
+                "start_s",
+                "rate_dps",
+                "dwell_s",
+                "reversal_roll_rate_dps"
+            ]
+        );
+        let mut p = Params::<f64>::default();
+        p.sine_frequency_hz = 9.0;
+        m.assign(&mut p);
+        assert_eq!(p.steer_start_s, 1.0);
+        assert_eq!(p.steer_rate_rps.to_bits(), 720f64.to_radians().to_bits());
+        // Not used by the kind: its word is 0.
+        assert_eq!(p.sine_frequency_hz, 0.0);
+        let r = m.resolved();
+        assert_eq!(r.number("dwell_s"), Some(3.0));
+        assert_eq!(r.number("frequency_hz"), None);
+    }
+
+    #[test]
+    fn refused_fields_come_first_then_the_used_ones_in_declaration_order() {
+        let mut raw = maneuver();
+        raw.reversal_roll_rate_dps = Some(-2.0);
+        raw.dwell_s = Some(f64::NAN);
+        raw.frequency_hz = Some(0.7);
+        raw.table = Some(vec![vec![0.0, 1.0]]);
+        let mut ck = Ck::new("s.toml", "");
+        let m = Maneuver::check(
+            &raw,
+            ManeuverKind::Fishhook,
+            &mut ck,
+            &|n| format!("maneuver.{n}"),
+            "by maneuver kind \"fishhook\"",
+            &mut |_, _, _| {},
+        );
+        assert!(m.is_none());
+        assert_eq!(
+            messages(&ck),
+            [
+                (
+                    "maneuver.frequency_hz",
+                    "not used by maneuver kind \"fishhook\"; remove it"
+                ),
+                (
+                    "maneuver.table",
+                    "not used by maneuver kind \"fishhook\"; remove it"
+                ),
+                ("maneuver.dwell_s", "must be finite, got NaN"),
+                ("maneuver.reversal_roll_rate_dps", "must be > 0, got -2"),
+            ]
+        );
+    }
+
+    #[test]
+    fn a_flat_road_refuses_the_iso8608_fields() {
+        let raw = RoadFile {
+            kind: Some(RoadKind::Flat),
+            class: None,
+            gd_n0_m3: None,
+            waviness: Some(2.0),
+            length_m: None,
+            dx_m: Some(0.1),
+            n_min_cycles_per_m: None,
+            n_max_cycles_per_m: None,
+            coherence: None,
+            coherence_track_m: None,
+            amplitudes: None,
+            friction_scale: Some(0.8),
+        };
+        let why = "by road kind \"flat\"";
+        let at = |n: &str| format!("road.{n}");
+        let mut ck = Ck::new("s.toml", "");
+        assert!(
+            RoadTable::check(&raw, RoadKind::Flat, &mut ck, &at, why, &mut |_, _, _| {}).is_none()
+        );
+        assert_eq!(
+            messages(&ck),
+            [
+                ("road.waviness", "not used by road kind \"flat\"; remove it"),
+                ("road.dx_m", "not used by road kind \"flat\"; remove it"),
+            ]
+        );
+        let mut ck = Ck::new("s.toml", "");
+        let c = RoadTable::check(
+            &raw,
+            RoadKind::Iso8608,
+            &mut ck,
+            &at,
+            why,
+            &mut |_, _, _| {},
+        )
+        .unwrap_or_else(|| panic!("refused: {:?}", ck.errs));
+        assert_eq!(
+            (c.waviness, c.length_m, c.dx_m),
+            (Some(2.0), Some(409.6), Some(0.1))
+        );
+        assert_eq!(RoadTable::rule("gd_n0_m3"), Rule::NonNegative);
+    }
+
+    #[test]
+    fn the_kinded_tables_sweep_fields_are_declared_in_order_with_their_factors() {
+        use crate::scenario::fields::{scenario_fields, DEG};
+        macro_rules! o {
+            ($slot:ident) => {
+                std::mem::offset_of!(Params<f64>, $slot)
+            };
+        }
+        let got: Vec<(&str, &str, &str, Rule, usize, f64)> = scenario_fields()
+            .iter()
+            .flat_map(|(t, fs)| {
+                fs.iter()
+                    .map(move |f| (*t, f.name, f.unit, f.rule, f.offset, f.a))
+            })
+            .filter(|(t, ..)| matches!(*t, "road" | "maneuver"))
+            .collect();
+        let (pos, nonneg) = (Rule::Positive, Rule::NonNegative);
+        assert_eq!(
+            got,
+            [
+                (
+                    "road",
+                    "friction_scale",
+                    "-",
+                    pos,
+                    o!(road_friction_scale),
+                    1.0
+                ),
+                ("maneuver", "start_s", "s", nonneg, o!(steer_start_s), 1.0),
+                (
+                    "maneuver",
+                    "rate_dps",
+                    "deg/s",
+                    pos,
+                    o!(steer_rate_rps),
+                    DEG
+                ),
+                (
+                    "maneuver",
+                    "frequency_hz",
+                    "Hz",
+                    pos,
+                    o!(sine_frequency_hz),
+                    1.0
+                ),
+                ("maneuver", "dwell_s", "s", nonneg, o!(dwell_s), 1.0),
+                (
+                    "maneuver",
+                    "reversal_roll_rate_dps",
+                    "deg/s",
+                    pos,
+                    o!(fishhook_reversal_roll_rate_rps),
+                    DEG
+                ),
+            ]
+        );
     }
 }
