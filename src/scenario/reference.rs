@@ -216,10 +216,13 @@ mod tests {
     }
 
     #[test]
-    fn the_sweep_lines_are_the_known_paths_and_cg_x_m() {
+    fn the_sweep_lines_are_the_known_paths_and_the_special_cases() {
         for (path, _, rows) in tables() {
             for r in &rows {
-                let special = path == "body" && r.name == "cg_x_m";
+                // Sweep paths of lines without a word of their own, special-cased in
+                // param_path.rs: the CG shift, and the road's PSD level (the per-run road spec).
+                let special = (path == "body" && r.name == "cg_x_m")
+                    || (path == "road" && r.name == "gd_n0_m3");
                 assert_eq!(
                     sweep_path(path, r.name).is_some(),
                     r.sweep || special,
