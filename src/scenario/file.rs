@@ -23,7 +23,7 @@ use crate::model::road::RoadClass;
 use crate::model::tire::{pac2002_table, TireCoeffs};
 use crate::scenario::table::{
     axle_table, body_table, curb_table, initial_table, maneuver_table, raw_struct, road_table,
-    rollover_table, simulation_table, speed_table, suspension_table,
+    rollover_table, sampled_param_table, simulation_table, speed_table, suspension_table,
 };
 
 /// Default values of optional fields (documented on each field and in `docs/scenario.md`).
@@ -250,34 +250,14 @@ pub struct SamplingFile {
     pub param: Option<Vec<SampledParamFile>>,
 }
 
-/// One sampled parameter: its path, its distribution and the distribution's numbers. Fields a
-/// `dist` does not use are refused.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SampledParamFile {
-    /// The parameter, by path (as `[[grid.axis]]`'s `param`). Required.
-    pub param: Option<String>,
-    /// `fixed`, `normal`, `truncated_normal`, `uniform` or `log_normal`. Required.
-    pub dist: Option<DistKind>,
-    /// `absolute` (the numbers are values) or `scale` (factors on the nominal). Default `absolute`.
-    pub mode: Option<ValueMode>,
-    /// Column name in `runs.csv`. Default: the path, with `:scale` appended in scale mode.
-    pub name: Option<String>,
-    /// `fixed`: the value. Required there.
-    pub value: Option<f64>,
-    /// `normal`, `truncated_normal`: mean of the (parent) normal. Required there.
-    pub mean: Option<f64>,
-    /// `normal`, `truncated_normal`: standard deviation of the (parent) normal, ≥ 0. Required there.
-    pub sd: Option<f64>,
-    /// `uniform` (required), `truncated_normal` (default mean − 6 sd): lower bound.
-    pub lower: Option<f64>,
-    /// `uniform` (required), `truncated_normal` (default mean + 6 sd): upper bound, ≥ lower.
-    pub upper: Option<f64>,
-    /// `log_normal`: mean of ln X. Required there.
-    pub log_mean: Option<f64>,
-    /// `log_normal`: standard deviation of ln X, ≥ 0. Required there.
-    pub log_sd: Option<f64>,
-}
+// Its fields are declared once, in `scenario::table`.
+sampled_param_table! { raw_struct [
+    /// One sampled parameter: its path, its distribution and the distribution's numbers. Fields a
+    /// `dist` does not use are refused.
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct SampledParamFile
+] }
 
 /// One grid axis: a list `[5.0, 6.0]`, a single number, or a range `{ from, to, step }` (both ends
 /// included when `to − from` is a multiple of `step`).

@@ -7,6 +7,7 @@
 //! positive over the whole support); the cross-field rules a combination of values can break are
 //! checked per run by [`crate::scenario::param_path::check_run_params`] before a sweep starts.
 
+use crate::model::params::Params;
 use crate::num::dist::{Dist, MIN_TRUNCATED_MASS, NORMAL_CUT_SD};
 use crate::num::normal::normal_interval_mass;
 use crate::scenario::check::{Ck, Rule};
@@ -15,6 +16,7 @@ use crate::scenario::file::{
     DistKind, GridAxis, GridAxisFile, SampledParamFile, SamplingFile, ScenarioFile, ValueMode,
 };
 use crate::scenario::param_path::{resolve, Context, ParamTarget};
+use crate::scenario::table::{kinded_struct, sampled_param_table, Use};
 
 /// Most runs per cell (the per-cell buffer of max |LTR| values for `ltr_p95` is 8 bytes a run).
 pub const MAX_SAMPLES: u64 = 10_000_000;
@@ -278,9 +280,13 @@ fn column_name(
     Some(name)
 }
 
+sampled_param_table! { kinded_struct [
+    /// The checked numbers of a `[[sampling.param]]` (`None`: not used by its `dist`).
+    struct DistTable: SampledParamFile => Params<f64>; kind DistKind;
+] }
+
 /// The distribution of a `[[sampling.param]]` and its resolved file form (dist fields only).
 fn distribution(d: &SampledParamFile, at: &str, ck: &mut Ck) -> Option<(Dist, SampledParamFile)> {
-    let start = ck.count();
     let f = |n: &str| format!("{at}.{n}");
     let Some(kind) = d.dist else {
         ck.push(
@@ -290,80 +296,19 @@ fn distribution(d: &SampledParamFile, at: &str, ck: &mut Ck) -> Option<(Dist, Sa
         return None;
     };
     let why = format!("by dist \"{}\"", kind.name());
-    let uses = |n: &str| match kind {
-        DistKind::Fixed => n == "value",
-        DistKind::Normal => n == "mean" || n == "sd",
-        DistKind::TruncatedNormal => ["mean", "sd", "lower", "upper"].contains(&n),
-        DistKind::Uniform => n == "lower" || n == "upper",
-        DistKind::LogNormal => n == "log_mean" || n == "log_sd",
-    };
-    for (n, v) in [
-        ("value", d.value),
-        ("mean", d.mean),
-        ("sd", d.sd),
-        ("lower", d.lower),
-        ("upper", d.upper),
-        ("log_mean", d.log_mean),
-        ("log_sd", d.log_sd),
-    ] {
-        if !uses(n) {
-            ck.unused(&f(n), &v, &why);
-        }
-    }
-    let blank = SampledParamFile {
-        param: None,
-        dist: Some(kind),
-        mode: None,
-        name: None,
-        value: None,
-        mean: None,
-        sd: None,
-        lower: None,
-        upper: None,
-        log_mean: None,
-        log_sd: None,
-    };
+    // `param`, `mode` and `name` are checked around it (their resolved form is the caller's).
+    let mut c = DistTable::check(d, kind, ck, &f, &why, &mut |_, _, _| {})?;
+    c.dist = Some(kind);
     let out = match kind {
-        DistKind::Fixed => {
-            let v = ck.req(&f("value"), d.value, Rule::Any);
-            v.map(|value| {
-                (
-                    Dist::Fixed { value },
-                    SampledParamFile {
-                        value: Some(value),
-                        ..blank
-                    },
-                )
-            })
-        }
-        DistKind::Normal => {
-            let m = ck.req(&f("mean"), d.mean, Rule::Any);
-            let s = ck.req(&f("sd"), d.sd, Rule::NonNegative);
-            match (m, s) {
-                (Some(mean), Some(sd)) => Some((
-                    Dist::Normal { mean, sd },
-                    SampledParamFile {
-                        mean: Some(mean),
-                        sd: Some(sd),
-                        ..blank
-                    },
-                )),
-                _ => None,
-            }
-        }
+        DistKind::Fixed => Dist::Fixed { value: c.value? },
+        DistKind::Normal => Dist::Normal {
+            mean: c.mean?,
+            sd: c.sd?,
+        },
         DistKind::TruncatedNormal => {
-            let m = ck.req(&f("mean"), d.mean, Rule::Any);
-            let s = ck.req(&f("sd"), d.sd, Rule::NonNegative);
-            let lo = d.lower.and_then(|x| ck.check(&f("lower"), x, Rule::Any));
-            let hi = d.upper.and_then(|x| ck.check(&f("upper"), x, Rule::Any));
-            let (Some(mean), Some(sd)) = (m, s) else {
-                return None;
-            };
-            if ck.count() > start {
-                return None;
-            }
-            let lower = lo.unwrap_or(mean - NORMAL_CUT_SD * sd);
-            let upper = hi.unwrap_or(mean + NORMAL_CUT_SD * sd);
+            let (mean, sd) = (c.mean?, c.sd?);
+            let lower = *c.lower.get_or_insert(mean - NORMAL_CUT_SD * sd);
+            let upper = *c.upper.get_or_insert(mean + NORMAL_CUT_SD * sd);
             if lower > upper {
                 ck.push(
                     &f("upper"),
@@ -393,28 +338,15 @@ fn distribution(d: &SampledParamFile, at: &str, ck: &mut Ck) -> Option<(Dist, Sa
                     return None;
                 }
             }
-            Some((
-                Dist::TruncatedNormal {
-                    mean,
-                    sd,
-                    lower,
-                    upper,
-                },
-                SampledParamFile {
-                    mean: Some(mean),
-                    sd: Some(sd),
-                    lower: Some(lower),
-                    upper: Some(upper),
-                    ..blank
-                },
-            ))
+            Dist::TruncatedNormal {
+                mean,
+                sd,
+                lower,
+                upper,
+            }
         }
         DistKind::Uniform => {
-            let lo = ck.req(&f("lower"), d.lower, Rule::Any);
-            let hi = ck.req(&f("upper"), d.upper, Rule::Any);
-            let (Some(lower), Some(upper)) = (lo, hi) else {
-                return None;
-            };
+            let (lower, upper) = (c.lower?, c.upper?);
             if lower > upper {
                 ck.push(
                     &f("upper"),
@@ -422,21 +354,10 @@ fn distribution(d: &SampledParamFile, at: &str, ck: &mut Ck) -> Option<(Dist, Sa
                 );
                 return None;
             }
-            Some((
-                Dist::Uniform { lower, upper },
-                SampledParamFile {
-                    lower: Some(lower),
-                    upper: Some(upper),
-                    ..blank
-                },
-            ))
+            Dist::Uniform { lower, upper }
         }
         DistKind::LogNormal => {
-            let m = ck.req(&f("log_mean"), d.log_mean, Rule::Any);
-            let s = ck.req(&f("log_sd"), d.log_sd, Rule::NonNegative);
-            let (Some(log_mean), Some(log_sd)) = (m, s) else {
-                return None;
-            };
+            let (log_mean, log_sd) = (c.log_mean?, c.log_sd?);
             let (lo, hi) = (
                 (log_mean - NORMAL_CUT_SD * log_sd).exp(),
                 (log_mean + NORMAL_CUT_SD * log_sd).exp(),
@@ -450,20 +371,10 @@ fn distribution(d: &SampledParamFile, at: &str, ck: &mut Ck) -> Option<(Dist, Sa
                 );
                 return None;
             }
-            Some((
-                Dist::LogNormal { log_mean, log_sd },
-                SampledParamFile {
-                    log_mean: Some(log_mean),
-                    log_sd: Some(log_sd),
-                    ..blank
-                },
-            ))
+            Dist::LogNormal { log_mean, log_sd }
         }
     };
-    if ck.count() > start {
-        return None;
-    }
-    out
+    Some((out, c.resolved()))
 }
 
 /// The distribution's support must keep every word the target sets within the parameter's rule.

@@ -1,7 +1,7 @@
 //! The parameter tables: every `[body]`, `[[axle]]` and `[axle.suspension]` field of a vehicle and
-//! every `[initial]`, `[speed]`, `[maneuver]`, `[road]`, `[rollover]`, `[curb]` and `[simulation]`
-//! field of a scenario declared once, as one line, and the generators that turn a table into the
-//! code that used to be written by hand in four to six places.
+//! every `[initial]`, `[speed]`, `[maneuver]`, `[road]`, `[rollover]`, `[curb]`, `[simulation]`
+//! and `[[sampling.param]]` field of a scenario declared once, as one line, and the generators
+//! that turn a table into the code that used to be written by hand in four to six places.
 //!
 //! A table is a callback macro in the style of [`crate::model::tire`]'s `pac2002_table!`:
 //! `body_table! { GENERATOR [HEAD] }` calls `GENERATOR! { [HEAD] LINES }`. Each line is
@@ -46,7 +46,7 @@
 //!   in declaration order, with a hook that runs the `by_hand` checks at their place), its
 //!   `assign` into `Params`, and `resolved` (the raw struct with the defaults filled in, for the
 //!   `check` echo and the sweep nominals);
-//! - [`kinded_struct!`] (in `validate.rs`): the same for a table with kinds;
+//! - [`kinded_struct!`] (in `validate.rs`, `sweep_spec.rs`): the same for a table with kinds;
 //! - [`field_list!`] (in `fields.rs`): the sweepable fields (name, unit, rule, slot offset, factor),
 //!   the vehicle tables' and those of `scenario_fields()`.
 //!
@@ -55,15 +55,16 @@
 //!
 //! # Tables with kinds
 //!
-//! In `[maneuver]` and `[road]` a `kind` (by hand, before the table: every other field depends on
-//! it) decides which fields are used and their defaults. Such a line's `KIND` is
-//! `by_kind(|k| match k { … })`, a closure from the kind to a [`Use`]: `Unused` (a value given is
-//! refused: "not used by maneuver kind "…"; remove it"; the checked field is `None`, the word 0),
-//! `Default(x)` (a number: absent = `x`, checked against the line's rule) or `Hand` (checked by
-//! the hook at its place). [`kinded_struct!`] checks the refused fields first, then the used ones
+//! In `[maneuver]`, `[road]` and `[[sampling.param]]` a kind (`kind`, `dist`; by hand, before the
+//! table: every other field depends on it) decides which fields are used and their defaults.
+//! Such a line's `KIND` is `by_kind(|k| match k { … })`, a closure from the kind to a [`Use`]:
+//! `Unused` (a value given is refused: "not used by maneuver kind "…"; remove it"; the checked
+//! field is `None`, the word 0), `Default(x)`, `Required` or `Derived` (a number checked against
+//! the line's rule; absent = `x`, an error, or `None` to be computed by hand) or `Hand` (checked
+//! by the hook at its place). [`kinded_struct!`] checks the refused fields first, then the used ones
 //! in declaration order, calling the hook after each (with the checked struct so far) for the
 //! `Hand` fields and the rules across fields: `maneuver.start_s` before `t_end_s`, `rate_dps`
-//! exclusive with `ramp_time_s` (j-turn default 1000, ramp-hold requires one), the steering
+//! exclusive with `ramp_time_s` (`j_turn`: rate default 1000; `ramp_hold` needs one), the steering
 //! `table` rows, `road.class` exclusive with `gd_n0_m3`, the enums' defaults, and
 //! `coherence_track_m`, used only with `coherence = "coherent"` (a kind within the kind).
 //!
@@ -73,15 +74,21 @@
 //!   its message comes first as it always has, and its message gets a hint appended.
 //! - The `[road]` spec fields are not `Params` words (slot `none`): they make the road spec
 //!   (`model::road::RoadSpec`), validated once the vehicle's track is known and resolved from it.
+//! - The steering `table` (`maneuver`): rows `[t_s, swa_deg]`, checked row by row by the hook
+//!   (`validate.rs` `steering_table`) and written into several words (`table_len`, `table_t_s`,
+//!   `table_swa_rad`) by hand; the maneuver `kind`'s word is its code, also by hand.
 //! - `rollover.angle_deg`: 0 (the default, the static tip angle) is allowed besides the rule's
 //!   range (0, 180], which no [`Rule`] says in its message: `by_hand`.
-//! - `[grid]` and `[sampling]` (`file.rs`, checked in `validate.rs` and `sweep_spec.rs`) are not
-//!   tables in this form: they hold no `Params` words and no sweep paths. The grid's values are
-//!   lists (or ranges) that make the cells; `[[grid.axis]]` and `[[sampling.param]]` name their
-//!   parameter by path and take their rules and units from it. A `[[sampling.param]]`'s `dist`
-//!   picks its numbers as a kind does, but those checks follow the check of its `param` path and
-//!   come before that of its column `name`, so a `kinded_struct!` (refused fields first) would
-//!   reorder the messages; it stays by hand (`sweep_spec.rs` `distribution`).
+//! - `[grid]` is not a table in this form: it holds no `Params` words and no sweep paths. Its
+//!   values are lists (or ranges) that make the cells, and a `[[grid.axis]]` names its
+//!   parameter by path and takes its rule and unit from it (`validate.rs` `grid`,
+//!   `sweep_spec.rs`).
+//! - `[sampling]`'s `samples` is one integer with its own message (`sweep_spec.rs`). Each
+//!   `[[sampling.param]]` is a table with kinds (`sampled_param_table!`, the kind its `dist`):
+//!   its numbers are in the units of the parameter its `param` path names, not `Params` words
+//!   (slot `none`, `no_sweep`), checked against that parameter's rule over the distribution's
+//!   support and against each other (lower ≤ upper, the truncated mass) by hand; `param`,
+//!   `mode` and `name` are checked around the table, since they need the scenario.
 //!
 //! Adding a number with a single rule to a table is one line here plus its
 //! `Params`/`AxleParams` field (and WGSL twin); see CONTRIBUTING.md.
@@ -733,6 +740,11 @@ pub(crate) enum Use {
     Unused,
     /// Used; absent = this value; checked against the line's rule (numbers only).
     Default(f64),
+    /// Used and required; checked against the line's rule (numbers only).
+    Required,
+    /// Used; absent = `None`, a value computed by hand after the check (as `derived`); a value
+    /// given is checked against the line's rule (numbers only).
+    Derived,
     /// Used; checked by the hook at the field's place.
     Hand,
 }
@@ -892,6 +904,67 @@ macro_rules! rollover_table {
 }
 pub(crate) use rollover_table;
 
+/// The `[[sampling.param]]` table: one sampled parameter; its `dist` picks its numbers.
+macro_rules! sampled_param_table {
+    ($then:ident [$($head:tt)*]) => {
+        $then! { [$($head)*]
+            /// The parameter, by path (as `[[grid.axis]]`'s `param`). Required.
+            // By hand before the table: it resolves against the scenario (sweep_spec.rs `param`).
+            param: String, "-", Rule::Any, by_hand => none, no_sweep;
+            /// `fixed`, `normal`, `truncated_normal`, `uniform` or `log_normal`. Required.
+            // By hand before the table: the kind.
+            dist: DistKind, "-", Rule::Any, by_hand => none, no_sweep;
+            /// `absolute` (the numbers are values) or `scale` (factors on the nominal). Default `absolute`.
+            // By hand (sweep_spec.rs `sweep_spec`).
+            mode: ValueMode, "-", Rule::Any, by_hand => none, no_sweep;
+            /// Column name in `runs.csv`. Default: the path, with `:scale` appended in scale mode.
+            // By hand after the table: it needs the resolved path (sweep_spec.rs `column_name`).
+            name: String, "-", Rule::Any, by_hand => none, no_sweep;
+            // The numbers below are in the units of `param` (unit "-" here), not `Params` words;
+            // the parameter's own rule is checked over the distribution's support, and the rules
+            // across them (lower ≤ upper, the truncated mass, …) by hand (sweep_spec.rs).
+            /// `fixed`: the value. Required there.
+            value: f64, "-", Rule::Any, by_kind(|k| match k {
+                DistKind::Fixed => Use::Required,
+                _ => Use::Unused,
+            }) => none, no_sweep;
+            /// `normal`, `truncated_normal`: mean of the (parent) normal. Required there.
+            mean: f64, "-", Rule::Any, by_kind(|k| match k {
+                DistKind::Normal | DistKind::TruncatedNormal => Use::Required,
+                _ => Use::Unused,
+            }) => none, no_sweep;
+            /// `normal`, `truncated_normal`: standard deviation of the (parent) normal, ≥ 0. Required there.
+            sd: f64, "-", Rule::NonNegative, by_kind(|k| match k {
+                DistKind::Normal | DistKind::TruncatedNormal => Use::Required,
+                _ => Use::Unused,
+            }) => none, no_sweep;
+            /// `uniform` (required), `truncated_normal` (default mean − 6 sd): lower bound.
+            lower: f64, "-", Rule::Any, by_kind(|k| match k {
+                DistKind::Uniform => Use::Required,
+                DistKind::TruncatedNormal => Use::Derived,
+                _ => Use::Unused,
+            }) => none, no_sweep;
+            /// `uniform` (required), `truncated_normal` (default mean + 6 sd): upper bound, ≥ lower.
+            upper: f64, "-", Rule::Any, by_kind(|k| match k {
+                DistKind::Uniform => Use::Required,
+                DistKind::TruncatedNormal => Use::Derived,
+                _ => Use::Unused,
+            }) => none, no_sweep;
+            /// `log_normal`: mean of ln X. Required there.
+            log_mean: f64, "-", Rule::Any, by_kind(|k| match k {
+                DistKind::LogNormal => Use::Required,
+                _ => Use::Unused,
+            }) => none, no_sweep;
+            /// `log_normal`: standard deviation of ln X, ≥ 0. Required there.
+            log_sd: f64, "-", Rule::NonNegative, by_kind(|k| match k {
+                DistKind::LogNormal => Use::Required,
+                _ => Use::Unused,
+            }) => none, no_sweep;
+        }
+    };
+}
+pub(crate) use sampled_param_table;
+
 /// `TABLE! { kinded_struct [ATTRS struct Checked: Raw => Params; kind KindType;] }`: the checked
 /// struct of a table whose fields depend on a kind (every line `by_kind(|k| …)` or `by_hand`;
 /// every checked field an `Option`, `None` where the kind does not use it), with
@@ -978,8 +1051,12 @@ macro_rules! kind_check {
         match ($use)($k) {
             $crate::scenario::table::Use::Unused => {}
             u => {
-                if let $crate::scenario::table::Use::Default(d) = u {
-                    $out.$name = $ck.opt(&$path, $v, d, $rule);
+                use $crate::scenario::table::Use as U;
+                match u {
+                    U::Default(d) => $out.$name = $ck.opt(&$path, $v, d, $rule),
+                    U::Required => $out.$name = $ck.req(&$path, $v, $rule),
+                    U::Derived => $out.$name = $v.and_then(|x| $ck.check(&$path, x, $rule)),
+                    U::Unused | U::Hand => {}
                 }
                 $hook(stringify!($name), &mut $out, $ck);
             }
@@ -1169,6 +1246,64 @@ mod kinded_tests {
             (Some(2.0), Some(409.6), Some(0.1))
         );
         assert_eq!(RoadTable::rule("gd_n0_m3"), Rule::NonNegative);
+    }
+
+    #[test]
+    fn a_dist_requires_its_numbers_and_leaves_derived_bounds_to_the_caller() {
+        use crate::scenario::file::{DistKind, SampledParamFile};
+        use crate::scenario::sweep_spec::DistTable;
+        let mut raw = SampledParamFile {
+            param: Some("body.sprung_mass_kg".into()),
+            dist: Some(DistKind::Uniform),
+            mode: None,
+            name: None,
+            value: None,
+            mean: Some(1.0),
+            sd: None,
+            lower: None,
+            upper: Some(2.0),
+            log_mean: None,
+            log_sd: None,
+        };
+        let at = |n: &str| format!("sampling.param[0].{n}");
+        let why = "by dist \"uniform\"";
+        let mut ck = Ck::new("s.toml", "");
+        assert!(DistTable::check(
+            &raw,
+            DistKind::Uniform,
+            &mut ck,
+            &at,
+            why,
+            &mut |_, _, _| {}
+        )
+        .is_none());
+        assert_eq!(
+            messages(&ck),
+            [
+                (
+                    "sampling.param[0].mean",
+                    "not used by dist \"uniform\"; remove it"
+                ),
+                ("sampling.param[0].lower", "required field missing"),
+            ]
+        );
+        raw.sd = Some(0.5);
+        let mut ck = Ck::new("s.toml", "");
+        let c = DistTable::check(
+            &raw,
+            DistKind::TruncatedNormal,
+            &mut ck,
+            &at,
+            why,
+            &mut |_, _, _| {},
+        )
+        .unwrap_or_else(|| panic!("refused: {:?}", ck.errs));
+        // `lower` absent: computed by the caller; the table leaves it unset.
+        assert_eq!(
+            (c.mean, c.sd, c.lower, c.upper),
+            (Some(1.0), Some(0.5), None, Some(2.0))
+        );
+        assert_eq!(c.param, None);
     }
 
     #[test]
