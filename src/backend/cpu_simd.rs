@@ -116,7 +116,72 @@ struct Run<'a> {
     job: usize,
     p: Params<f32>,
     road: RoadView<'a, f32>,
+    /// Where `road.left` and `road.right` start in the call's [`RoadStore`] (its flat-road
+    /// sentinel for a flat road).
+    off: [i32; 2],
     st: State<f32>,
+}
+
+/// Every road of a call in one `f32` buffer, each profile's left then right track, and two zero
+/// samples at the end: the sentinel a flat road's lanes read (and discard). The lanes' road lookup
+/// indexes this one slice with per-lane offsets computed in lanes, instead of a per-lane slice.
+struct RoadStore {
+    buf: Vec<f32>,
+    /// Per road of the batch, the offsets of its left and right tracks.
+    off: Vec<[i32; 2]>,
+}
+
+impl RoadStore {
+    fn new(roads: &[crate::model::road::RoadProfile]) -> RoadStore {
+        let n: usize = roads.iter().map(|r| r.left.len() + r.right.len()).sum();
+        // The lane lookup turns a sample index into an integer through `i + 2²³`.
+        assert!(
+            roads
+                .iter()
+                .all(|r| r.left.len().max(r.right.len()) < (1 << 23)),
+            "a road track of 2²³ samples or more"
+        );
+        assert!(
+            n + 2 <= i32::MAX as usize,
+            "roads too long for 32-bit lane offsets"
+        );
+        let mut buf = Vec::with_capacity(n + 2);
+        let mut off = Vec::with_capacity(roads.len());
+        for r in roads {
+            let l = buf.len() as i32;
+            buf.extend(r.left.iter().map(|&z| z as f32));
+            let rr = buf.len() as i32;
+            buf.extend(r.right.iter().map(|&z| z as f32));
+            off.push([l, rr]);
+        }
+        buf.extend([0.0, 0.0]);
+        RoadStore { buf, off }
+    }
+
+    /// The flat road's offset: the two zero samples at the end.
+    fn sentinel(&self) -> i32 {
+        (self.buf.len() - 2) as i32
+    }
+
+    /// Road `k` of the batch (`f32` samples, the dx of `roads[k]`) and its offsets.
+    fn view(
+        &self,
+        roads: &[crate::model::road::RoadProfile],
+        k: usize,
+    ) -> (RoadView<'_, f32>, [i32; 2]) {
+        let [l, r] = self.off[k];
+        let (nl, nr) = (roads[k].left.len(), roads[k].right.len());
+        let (l0, r0) = (l as usize, r as usize);
+        let s = self.sentinel();
+        (
+            RoadView {
+                left: &self.buf[l0..l0 + nl],
+                right: &self.buf[r0..r0 + nr],
+                dx: roads[k].dx_m as f32,
+            },
+            [if nl == 0 { s } else { l }, if nr == 0 { s } else { r }],
+        )
+    }
 }
 
 /// Lane inputs: per-lane road and steering lookups on the lanes' own `f32` parameters, with the
@@ -124,6 +189,13 @@ struct Run<'a> {
 struct LaneInputs<'a> {
     p: [Params<f32>; LANES],
     road: [RoadView<'a, f32>; LANES],
+    /// Every road of the call ([`RoadStore::buf`]).
+    store: &'a [f32],
+    /// Per lane, where its left and right tracks start in `store`, and their sample counts.
+    off_left: [i32; LANES],
+    off_right: [i32; LANES],
+    len_left: [i32; LANES],
+    len_right: [i32; LANES],
     /// Samples of the left and right tracks, and their spacing, per lane.
     n_left: F32x8,
     n_right: F32x8,
@@ -141,6 +213,8 @@ impl LaneInputs<'_> {
     /// Takes lane `l`'s constants from `p[l]` and `road[l]`, and the group's common kind.
     fn refresh(&mut self, l: usize) {
         let (p, r) = (&self.p[l], &self.road[l]);
+        self.len_left[l] = r.left.len() as i32;
+        self.len_right[l] = r.right.len() as i32;
         self.n_left.0[l] = r.left.len() as f32;
         self.n_right.0[l] = r.right.len() as f32;
         self.dx.0[l] = r.dx;
@@ -159,29 +233,50 @@ impl LaneInputs<'_> {
 
 impl RoadLookup<F32x8> for LaneInputs<'_> {
     /// `road::interp_periodic` per lane, its arithmetic in lanes (the same operations, so the
-    /// same bits) and only the two loads one lane at a time.
+    /// same bits), the sample indices too (32-bit lanes into [`RoadStore::buf`]), and only the
+    /// two loads one lane at a time. A flat lane (no samples) reads the store's two zero samples
+    /// (its `i0f` is 0: `floor(NaN).min(−1).max(0)`) and its result is replaced by zero.
     #[inline(always)]
     fn height_slope(&self, left: bool, x: F32x8) -> (F32x8, F32x8) {
-        let nf = if left { self.n_left } else { self.n_right };
+        let (nf, off, len) = if left {
+            (self.n_left, &self.off_left, &self.len_left)
+        } else {
+            (self.n_right, &self.off_right, &self.len_right)
+        };
         let dx = self.dx;
         let period = dx * nf;
         let xw = x - period * floor(x / period);
         let s = xw / dx;
+        // An integer in [0, n − 1] for a lane with samples, 0 for a flat lane; never NaN (`min`
+        // gives the bound for a NaN).
         let i0f = floor(s).min(nf - F32x8::one()).max(F32x8::zero());
         let f = s - i0f;
+        // The indices in 32-bit lanes: for an integer 0 ≤ i < 2²³ (`RoadStore` holds tracks
+        // shorter than that), `i + 2²³` is exact and its mantissa bits are `i` — a vector add
+        // and integer subtract where `as i32` (saturating, NaN-checked) went lane by lane.
+        let mut j0 = [0i32; LANES];
+        let mut j1 = [0i32; LANES];
+        for l in 0..LANES {
+            let i0 = ((i0f.0[l] + TWO_23).to_bits() as i32).wrapping_sub(TWO_23.to_bits() as i32);
+            let k = i0 + 1;
+            j0[l] = off[l] + i0;
+            j1[l] = off[l] + if k == len[l] { 0 } else { k };
+        }
+        // One check of all sixteen indices, then the loads without a check per load.
+        let n_store = self.store.len() as u32;
+        let mut inside = true;
+        for l in 0..LANES {
+            inside &= ((j0[l] as u32) < n_store) & ((j1[l] as u32) < n_store);
+        }
+        assert!(inside, "road lookup outside the road store");
         let mut a = [0.0f32; LANES];
         let mut b = [0.0f32; LANES];
         for l in 0..LANES {
-            let r = &self.road[l];
-            let buf = if left { r.left } else { r.right };
-            let n = buf.len();
-            if n == 0 {
-                continue;
+            // SAFETY: both indices were checked against the store's length above.
+            unsafe {
+                a[l] = *self.store.get_unchecked(j0[l] as usize);
+                b[l] = *self.store.get_unchecked(j1[l] as usize);
             }
-            let i0 = (i0f.0[l] as usize).min(n - 1);
-            let i1 = if i0 + 1 == n { 0 } else { i0 + 1 };
-            a[l] = buf[i0];
-            b[l] = buf[i1];
         }
         let (a, b) = (F32x8(a), F32x8(b));
         let d = b - a;
@@ -235,6 +330,9 @@ impl Inputs<F32x8> for LaneInputs<'_> {
     }
 }
 
+/// 2²³: below it, `i + 2²³` holds the integer `i` in its mantissa bits.
+const TWO_23: f32 = 8_388_608.0;
+
 /// `f32::floor` per lane by the 1.5·2²³ rounding trick: exact for |x| < 2²² and for |x| ≥ 2²³
 /// (already integers); the road lookup's arguments (a path position over the profile's period,
 /// and in samples) stay far below 2²².
@@ -287,6 +385,7 @@ fn zeroed<V: Copy>() -> V {
 #[inline(always)]
 fn lanes_chunk<'a>(
     sh: &Shape,
+    store: &'a RoadStore,
     runs: &mut dyn Iterator<Item = Run<'a>>,
     out: &mut Vec<(usize, Outcome)>,
     finished: &AtomicU64,
@@ -305,6 +404,11 @@ fn lanes_chunk<'a>(
     let mut inp = LaneInputs {
         p: [blank; LANES],
         road: [flat; LANES],
+        store: &store.buf,
+        off_left: [store.sentinel(); LANES],
+        off_right: [store.sentinel(); LANES],
+        len_left: [0; LANES],
+        len_right: [0; LANES],
         n_left: z,
         n_right: z,
         dx: F32x8::one(),
@@ -344,6 +448,7 @@ fn lanes_chunk<'a>(
             lim.hold.0[l] = hold_steps(&r.p);
             inp.p[l] = r.p;
             inp.road[l] = r.road;
+            [inp.off_left[l], inp.off_right[l]] = r.off;
             inp.refresh(l);
             job[l] = r.job;
             return true;
@@ -379,6 +484,8 @@ fn lanes_chunk<'a>(
         lim.hold.0[l] = lim.hold.0[src];
         inp.p[l] = inp.p[src];
         inp.road[l] = inp.road[src];
+        inp.off_left[l] = inp.off_left[src];
+        inp.off_right[l] = inp.off_right[src];
         inp.refresh(l);
     };
     for l in 0..LANES {
@@ -428,22 +535,24 @@ fn lanes_chunk<'a>(
 #[target_feature(enable = "avx2,fma")]
 unsafe fn lanes_chunk_avx2<'a>(
     sh: &Shape,
+    store: &'a RoadStore,
     runs: &mut dyn Iterator<Item = Run<'a>>,
     out: &mut Vec<(usize, Outcome)>,
     finished: &AtomicU64,
     stats: &LaneStats,
 ) {
-    lanes_chunk(sh, runs, out, finished, stats)
+    lanes_chunk(sh, store, runs, out, finished, stats)
 }
 
 fn lanes_chunk_baseline<'a>(
     sh: &Shape,
+    store: &'a RoadStore,
     runs: &mut dyn Iterator<Item = Run<'a>>,
     out: &mut Vec<(usize, Outcome)>,
     finished: &AtomicU64,
     stats: &LaneStats,
 ) {
-    lanes_chunk(sh, runs, out, finished, stats)
+    lanes_chunk(sh, store, runs, out, finished, stats)
 }
 
 impl CpuSimd {
@@ -470,7 +579,7 @@ impl CpuSimd {
             isa == Isa::Baseline || has_avx2(),
             "this CPU has no AVX2 + FMA"
         );
-        let roads: Vec<_> = batch.roads.iter().map(|r| r.to_f32()).collect();
+        let store = RoadStore::new(&batch.roads);
         // Group by shape (runs for the scalar path apart), in job order within a group.
         let mut groups: std::collections::BTreeMap<Option<Shape>, Vec<usize>> = Default::default();
         for (i, job) in batch.jobs.iter().enumerate() {
@@ -500,19 +609,16 @@ impl CpuSimd {
                     .map(|&i| {
                         let job = &batch.jobs[i];
                         let p = job.params.cast::<f32>();
-                        let road = match job.road {
-                            Some(k) => RoadView {
-                                left: &roads[k].left[..],
-                                right: &roads[k].right[..],
-                                dx: roads[k].dx_m,
-                            },
-                            None => RoadView::flat(),
+                        let (road, off) = match job.road {
+                            Some(k) => store.view(&batch.roads, k),
+                            None => (RoadView::flat(), [store.sentinel(); 2]),
                         };
                         let st = initial_state_on_road(&p, &road);
                         Run {
                             job: i,
                             p,
                             road,
+                            off,
                             st,
                         }
                     })
@@ -533,9 +639,9 @@ impl CpuSimd {
                         #[cfg(target_arch = "x86_64")]
                         // SAFETY: AVX2 and FMA are present (asserted above).
                         Isa::Avx2 => unsafe {
-                            lanes_chunk_avx2(sh, &mut runs, &mut out, finished, stats)
+                            lanes_chunk_avx2(sh, &store, &mut runs, &mut out, finished, stats)
                         },
-                        _ => lanes_chunk_baseline(sh, &mut runs, &mut out, finished, stats),
+                        _ => lanes_chunk_baseline(sh, &store, &mut runs, &mut out, finished, stats),
                     },
                 }
                 out

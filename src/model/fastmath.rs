@@ -87,7 +87,11 @@ pub fn atan(x: f32) -> f32 {
     let sign = x.to_bits() & 0x8000_0000;
     let big = a > 2.414_213_6; // tan 3π/8
     let mid = a > 0.414_213_57; // tan π/8
-    let xr = sel(big, -1.0 / a, sel(mid, (a - 1.0) / (a + 1.0), a));
+                                // One division for the three ranges: `−1/a`, `(a − 1)/(a + 1)` or `a/1` (exact), the same
+                                // bits as dividing in each branch (for every input but a signalling NaN, which comes out quiet).
+    let num = sel(big, -1.0, sel(mid, a - 1.0, a));
+    let den = sel(big, a, sel(mid, a + 1.0, 1.0));
+    let xr = num / den;
     let y0 = sel(
         big,
         std::f32::consts::FRAC_PI_2,
