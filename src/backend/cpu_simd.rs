@@ -697,3 +697,81 @@ impl Backend for CpuSimd {
         Ok(self.outcomes_with(batch, Isa::detect(), finished))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::road::{self, RoadClass, RoadProfile, RoadSpec};
+
+    /// The lanes' road lookup is `road::interp_periodic` bit for bit, lane by lane: roads of
+    /// different lengths and a flat road side by side in one group, positions before, inside and
+    /// many periods beyond the profile, on the nodes and at the wrap-around.
+    #[test]
+    fn lane_road_lookup_is_interp_periodic_bit_for_bit() {
+        let roads = vec![
+            road::generate(&RoadSpec::new(RoadClass::C, 409.6, 0.1), 3),
+            road::generate(&RoadSpec::new(RoadClass::B, 51.2, 0.05), 4),
+            RoadProfile {
+                dx_m: 0.25,
+                left: vec![0.01, -0.02, 0.03],
+                right: vec![0.005],
+            },
+        ];
+        let store = RoadStore::new(&roads);
+        let flat = RoadView::<f32>::flat();
+        let s = store.sentinel();
+        let mut inp = LaneInputs {
+            p: [Params::<f32>::default(); LANES],
+            road: [flat; LANES],
+            store: &store.buf,
+            off_left: [s; LANES],
+            off_right: [s; LANES],
+            len_left: [0; LANES],
+            len_right: [0; LANES],
+            n_left: F32x8::zero(),
+            n_right: F32x8::zero(),
+            dx: F32x8::one(),
+            amp: F32x8::zero(),
+            start: F32x8::zero(),
+            rate: F32x8::zero(),
+            dwell: F32x8::zero(),
+            kind: None,
+        };
+        // Lanes 0–5 take the three roads twice, lanes 6 and 7 stay flat.
+        for l in 0..6 {
+            let (view, off) = store.view(&roads, l % 3);
+            inp.road[l] = view;
+            [inp.off_left[l], inp.off_right[l]] = off;
+            inp.refresh(l);
+        }
+        let mut checked = 0;
+        for k in -4000..40_000 {
+            // Irregular positions, nodes and far periods included.
+            let base = k as f32 * 0.0371 - 60.0;
+            let x = F32x8(std::array::from_fn(|l| match l % 4 {
+                0 => base,
+                1 => (k as f32 * 0.1).round() * 0.1,
+                2 => base * 9.7,
+                _ => -base,
+            }));
+            for left in [true, false] {
+                let (h, slope) = inp.height_slope(left, x);
+                for l in 0..LANES {
+                    let r = &inp.road[l];
+                    let buf = if left { r.left } else { r.right };
+                    let (h0, s0) = road::interp_periodic(buf, r.dx, x.0[l]);
+                    assert_eq!(
+                        (h.0[l].to_bits(), slope.0[l].to_bits()),
+                        (h0.to_bits(), s0.to_bits()),
+                        "lane {l}, left {left}, x = {}: ({}, {}) against ({h0}, {s0})",
+                        x.0[l],
+                        h.0[l],
+                        slope.0[l]
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 44_000 * 2 * LANES);
+    }
+}
