@@ -82,10 +82,12 @@ macro_rules! body_table {
             sprung_mass_kg: f64, "kg", Rule::Positive, required => sprung_mass_kg, sweep;
             /// Sprung CG height above the road at static equilibrium, m, > 0. Required.
             cg_height_m: f64, "m", Rule::Positive, required => sprung_cg_height_m, sweep;
-            /// Sprung CG lateral offset, m (positive left; payload offset). Default 0.
+            /// Sprung CG lateral offset, m (positive left; payload offset); must stay within the
+            /// track. Default 0.
             cg_lateral_m: f64, "m", Rule::Any, default(0.0) => sprung_cg_lateral_m, sweep;
             /// Longitudinal position of the sprung CG in the frame of the axles' `x_m`, m (forward
-            /// positive). Default 0 (axle positions are measured from the sprung CG).
+            /// positive); must lie between the first and the last axle. Default 0 (axle positions are
+            /// measured from the sprung CG).
             // No word of its own: it shifts every axle's `x_m` (vehicle.rs; its sweep path is
             // special-cased in param_path.rs).
             #[word = " Shifts every axle's `AxleParams.x_m` (written by hand)."]
@@ -113,7 +115,8 @@ macro_rules! body_table {
             roof_height_m: f64, "m", Rule::Positive, derived => body_roof_height_m, sweep;
             /// Half width of the roof / roll cage, m, > 0. Default: half_width_m.
             roof_half_width_m: f64, "m", Rule::Positive, derived => roof_half_width_m, sweep;
-            /// Lankarani–Nikravesh stiffness of body/roll-cage ground contact, N/m^n, > 0. Default 1e6.
+            /// Lankarani–Nikravesh stiffness of body/roll-cage ground contact, N/m^n, > 0, and stiff no
+            /// more than `simulation.dt_s` allows (README *Hardening*). Default 1e6.
             contact_stiffness: f64, "N/m^n", Rule::Positive, default(defaults::BODY_CONTACT_STIFFNESS) => body_contact_stiffness, sweep;
             /// Lankarani–Nikravesh exponent n of body contact, > 0. Default 1.5.
             contact_exponent: f64, "-", Rule::Positive, default(defaults::BODY_CONTACT_EXPONENT) => body_contact_exponent, sweep;
@@ -151,30 +154,37 @@ macro_rules! axle_table {
             // An integer with its own message (vehicle.rs).
             #[word = " The count as a real (1.0 or 2.0)."]
             tires_per_side: u8, "-", Rule::Any, by_hand => tires_per_side, no_sweep;
-            /// Vertical stiffness of one tire, N/m, > 0. Default: the tire's `VERTICAL_STIFFNESS`.
+            /// Vertical stiffness of one tire, N/m, > 0. Default: the tire's `VERTICAL_STIFFNESS`
+            /// (required if that is 0).
             // By hand: "required" only when the tire gives none (vehicle.rs).
             tire_vertical_stiffness_npm: f64, "N/m", Rule::Positive, by_hand => tire_vertical_stiffness_npm, sweep;
             /// Vertical damping of one tire, N·s/m, ≥ 0. Default: the tire's `VERTICAL_DAMPING`.
             tire_vertical_damping_nspm: f64, "N·s/m", Rule::NonNegative, derived => tire_vertical_damping_nspm, sweep;
-            /// Section width of one tire, m, ≥ 0: the free body's wheel lines touch the road with the
-            /// lowest point of a toroidal tire of this cross-section diameter (its shoulder when tilted).
-            /// Default 0 (a point at the tread centre).
+            /// Section width of one tire, m, ≥ 0: in the free body (airborne, followed rollover) the
+            /// wheel lines touch the road with the lowest point of a toroidal tire of this
+            /// cross-section diameter — the shoulder of a tilted tire (docs/model.md §4.1). Default 0
+            /// (a point at the tread centre).
             tire_section_width_m: f64, "m", Rule::NonNegative, default(0.0) => tire_section_width_m, sweep;
             /// Nominal rim radius (MF-Tyre `RIM_RADIUS`), m, 0 ≤ · and rim_radius_m +
-            /// tire_bottom_offset_m < wheel_radius_m: in the free body a wheel line bottoms on its
-            /// rim (docs/model.md §4.2). Default 0 (no bottoming).
+            /// tire_bottom_offset_m < wheel_radius_m: in the free body the tires bottom on the rim —
+            /// the low-side corner of the rim's section, `rim_width_m` wide, lowered by
+            /// `tire_bottom_offset_m`, pressed into the road gives
+            /// `tires_per_side · tire_bottom_stiffness_npm · δ` with the tires' friction
+            /// (docs/model.md §4.2). Default 0 (no bottoming).
             rim_radius_m: f64, "m", Rule::NonNegative, off => rim_radius_m, sweep;
             /// Rim width (MF-Tyre `RIM_WIDTH`), m, ≥ 0. Default 0.
             rim_width_m: f64, "m", Rule::NonNegative, off => rim_width_m, sweep;
             /// Distance to the rim at which bottoming starts (MF-Tyre `BOTTOM_OFFST`), m, ≥ 0. Default 0.
             tire_bottom_offset_m: f64, "m", Rule::NonNegative, off => tire_bottom_offset_m, sweep;
             /// Vertical stiffness of one bottomed tire (MF-Tyre `BOTTOM_STIFF`), N/m, ≥ 0; required > 0
-            /// with a rim. Default 0.
+            /// with a rim; the bottomed wheel line (the side's tires and rims in parallel on the wheel
+            /// point's effective mass) must satisfy ω·dt ≤ 0.5, as every contact. Default 0.
             tire_bottom_stiffness_npm: f64, "N/m", Rule::NonNegative, off => tire_bottom_stiffness_npm, sweep;
             /// Whether the axle is steered. The first axle must be. Default false.
             steered: bool, "-", Rule::Any, by_hand => none, no_sweep;
             /// Ackermann lever ratio L_i/L_1 (`tan δ_i = ratio·tan δ_1`), ≠ 0; only on steered axles, 1 on
-            /// the first. Default: from the geometry, L_i = x_i − (mean x of the unsteered axles).
+            /// the first. Default: from the geometry, L_i = x_i − x_c, x_c the mean `x_m` of the
+            /// unsteered axles (negative behind it); required when every axle is steered.
             // By hand: rules that depend on `steered` and the axle index, default from all axles.
             #[word = " 0 on an unsteered axle."]
             ackermann_ratio: f64, "-", Rule::Any, by_hand => ackermann_ratio, no_sweep;
@@ -196,7 +206,8 @@ pub(crate) use axle_table;
 macro_rules! suspension_table {
     ($then:ident [$($head:tt)*]) => {
         $then! { [$($head)*]
-            /// `linear` or `gas`. Required.
+            /// `linear` (F = F_static + k·x) or `gas` (hydro-pneumatic, F = p0·A·(V0/(V0 − A·x))^κ, x the
+            /// compression from the state of volume V0 at pressure p0). Required.
             // By hand, with the variant fields below (vehicle.rs `suspension`).
             spring: SpringKind, "-", Rule::Any, by_hand => none, no_sweep;
             /// Linear spring rate of one side, N/m, > 0: required for `linear`; for `gas` the base
@@ -216,7 +227,8 @@ macro_rules! suspension_table {
             damper_rebound_nspm: f64, "N·s/m", Rule::NonNegative, derived => damper_rebound_nspm, sweep;
             /// Travel x0 from static beyond which Eger's exponential limit law acts, m, > 0. Required.
             travel_limit_m: f64, "m", Rule::Positive, required => travel_limit_m, sweep;
-            /// Length x_c of the exponential stiffness growth beyond the limit, m, > 0. Required.
+            /// Length x_c of the exponential stiffness growth exp((|x| − x0)/x_c) beyond the limit, m,
+            /// > 0. Required.
             limit_stiffness_length_m: f64, "m", Rule::Positive, required => limit_stiffness_length_m, sweep;
             /// Length x_d of the exponential damping growth beyond the limit, m, > 0. Default:
             /// limit_stiffness_length_m.
@@ -237,9 +249,11 @@ macro_rules! initial_table {
             roll_deg: f64, "deg", Rule::Open(-90.0, 90.0), default(0.0) => init_roll_rad * DEG, sweep;
             /// Roll rate, deg/s. Default 0.
             roll_rate_dps: f64, "deg/s", INITIAL_ROLL_RATE_RULE, default(0.0) => init_roll_rate_rps * DEG, sweep;
-            /// Release height, m, ≥ 0: 0 starts on the road; > 0 releases the vehicle airborne at
-            /// `roll_deg`, with its lowest wheel contact point this high above the road and the lateral
-            /// speed (of the CG) and roll rate given (SAE J2114 dolly rollover). Default 0.
+            /// Release height, m, ≥ 0: 0 starts on the road; > 0 releases the vehicle airborne (a free
+            /// rigid body at `roll_deg`, suspension static) with its lowest wheel contact point this
+            /// high above the road, the CG moving laterally at `lateral_speed_mps`, rolling at
+            /// `roll_rate_dps`, and the lowest wheel point without vertical speed (it leaves the
+            /// cart's flange, which moves horizontally: SAE J2114 dolly rollover). Default 0.
             height_m: f64, "m", Rule::NonNegative, default(0.0) => init_height_m, sweep;
         }
     };
@@ -250,10 +264,11 @@ pub(crate) use initial_table;
 macro_rules! speed_table {
     ($then:ident [$($head:tt)*]) => {
         $then! { [$($head)*]
-            /// `pid` or `free`. Default `pid`.
+            /// `pid` or `free` (free rolling: no drive force, rolling resistance only). Default `pid`.
             // An enum; validate.rs fills the default and writes its code.
             mode: SpeedMode, "-", Rule::Any, by_hand => none, no_sweep;
-            /// Proportional gain, N/(m/s), ≥ 0. Default 3·m (m = total vehicle mass, kg).
+            /// Proportional gain, N/(m/s), ≥ 0. Default 3·m (m = total vehicle mass, kg; time constant
+            /// m/kp ≈ 0.33 s).
             // The defaults of kp, ki and force_max_n need the vehicle (validate.rs `speed`).
             kp_nspm: f64, "N/(m/s)", Rule::NonNegative, derived => pid_kp, sweep;
             /// Integral gain, N/m, ≥ 0. Default 0.5·kp.
@@ -279,7 +294,9 @@ macro_rules! curb_table {
             y_m: f64, "m", Rule::Any, by_hand => curb_y_m, sweep;
             /// Curb height, m, > 0. Required.
             height_m: f64, "m", Rule::Positive, required => curb_height_m, sweep;
-            /// Contact stiffness K, N/m^exponent, > 0. Default 1.5e7.
+            /// Contact stiffness K, N/m^exponent, > 0, and stiff no more than `simulation.dt_s` allows
+            /// (README *Hardening*: ω·dt ≤ 0.5 at a 10 m/s impact). Default 1.5e7 (≈ 0.1 m
+            /// penetration of a passenger car at 6 m/s; estimate).
             stiffness: f64, "N/m^n", Rule::Positive, default(defaults::CURB_STIFFNESS) => curb_stiffness, sweep;
             /// Contact exponent n, > 0. Default 1.5.
             exponent: f64, "-", Rule::Positive, default(defaults::CURB_EXPONENT) => curb_exponent, sweep;
@@ -294,18 +311,21 @@ pub(crate) use curb_table;
 macro_rules! simulation_table {
     ($then:ident [$($head:tt)*]) => {
         $then! { [$($head)*]
-            /// RK4 time step, s, > 0 and ≤ 0.5/ω of the stiffest wheel-hop mode. Default 0.001.
+            /// RK4 time step, s, > 0 and ≤ 0.5/ω_max, ω_max the stiffest wheel-hop mode of the vehicle
+            /// (per axle the larger of heave √(2(n·k_t + k_s)/m_u) and roll
+            /// √((2n·k_t·t² + 2k_s·b² + k_arb)/I_u)). Default 0.001.
             // The wheel-hop bound needs the vehicle (validate.rs `scenario`).
             dt_s: f64, "s", Rule::Positive, default(defaults::DT_S) => dt_s, no_sweep;
-            /// Simulated time, s, > dt_s. Required.
+            /// Simulated time, s, > dt_s (at most 1e9 steps). Required.
             t_end_s: f64, "s", Rule::Positive, required => t_end_s, no_sweep;
             /// Master seed of the random numbers (road realizations, later sampling). Default 0.
             // An integer, unchecked; validate.rs fills the default.
             seed: u64, "-", Rule::Any, by_hand => none, no_sweep;
             /// Gravity, m/s², > 0. Default 9.81.
             gravity_mps2: f64, "m/s²", Rule::Positive, default(defaults::GRAVITY_MPS2) => gravity_mps2, sweep;
-            /// Longest continuation after `t_end_s` of a run not settled there, s, ≥ 0 (0: none; runs
-            /// not settled at `t_end_s` are then `undecided`). Default 10.
+            /// Longest continuation after `t_end_s` of a run not settled there (lifted, airborne, past
+            /// the stability boundary or still rolling), s, ≥ 0 (0: none). A run neither rolled over
+            /// nor settled at its end is `undecided`. Default 10.
             settle_max_s: f64, "s", Rule::NonNegative, default(defaults::SETTLE_MAX_S) => settle_max_s, no_sweep;
             /// Settled: |body roll rate| below this, deg/s, > 0. Default 5.
             settle_roll_rate_dps: f64, "deg/s", Rule::Positive, default(defaults::SETTLE_ROLL_RATE_DPS) => settle_roll_rate_rps * DEG, no_sweep;
