@@ -193,6 +193,9 @@ macro_rules! kind_doc {
     (by_hand) => {
         " (checked and written by hand in `scenario`)."
     };
+    (by_kind) => {
+        " (used, and its default, as the table's kind says)."
+    };
 }
 
 table_struct! {

@@ -85,6 +85,7 @@ fn row_text(path: &str, strukt: &str, r: &RefRow) -> String {
         ("required", _) => "required".into(),
         ("derived", _) => "derived".into(),
         ("off", _) => "0 (off)".into(),
+        ("by_kind", _) => "by kind".into(),
         _ => "by hand".into(),
     };
     let sweep = match sweep_path(path, r.name) {

@@ -155,7 +155,7 @@ macro_rules! reference_rows {
             unit: $unit,
             rule: $rule,
             kind: stringify!($kind),
-            default: None $(.or(Some($dflt)))?,
+            default: $crate::scenario::table::ref_default!($kind $(($dflt))?),
             slot: stringify!($slot),
             factor: stringify!($($a)?),
             sweep: stringify!($sweep) == "sweep",
@@ -166,6 +166,19 @@ macro_rules! reference_rows {
 }
 #[cfg(test)]
 pub(crate) use reference_rows;
+
+/// A line's fixed default for the reference (`None`: required, derived, by hand or by kind).
+#[cfg(test)]
+macro_rules! ref_default {
+    (default($d:expr)) => {
+        Some($d)
+    };
+    ($kind:ident $(($x:expr))?) => {
+        None
+    };
+}
+#[cfg(test)]
+pub(crate) use ref_default;
 
 // Per-line helpers of the generators.
 
