@@ -194,7 +194,7 @@ macro_rules! kind_doc {
         " (checked and written by hand in `scenario`)."
     };
     (by_kind) => {
-        " (used by the table's kinds that its line names; 0 where the kind does not use it)."
+        " (used, and its default, as the table's kind says)."
     };
 }
 

@@ -87,7 +87,7 @@ fn row_text(path: &str, strukt: &str, r: &RefRow) -> String {
         ("required", _) => "required".into(),
         ("derived", _) => "derived".into(),
         ("off", _) => "0 (off)".into(),
-        ("by_kind", _) => "per kind".into(),
+        ("by_kind", _) => "by kind".into(),
         _ => "by hand".into(),
     };
     let sweep = match sweep_path(path, r.name) {
@@ -131,7 +131,7 @@ fn parameter_reference() -> String {
          CONTRIBUTING.md *Adding a parameter*), in file order: its TOML path (`axle[i]` is any \
          `[[axle]]`, 0-based), unit, rule (every number must also be finite), default \
          (`required`; a number; `derived`: computed from other fields when absent, as the \
-         meaning says; `0 (off)`: a feature that is off unless given; `per kind`: as the section's `kind` says in \
+         meaning says; `0 (off)`: a feature that is off unless given; `by kind`: as the section's `kind` says in \
          the meaning; `by hand`: see the \
          meaning), whether it is a sweep path (grid axes, sampled parameters; `axle[*]` for \
          every axle), and the `Params`/`AxleParams` word it writes (`–`: none of its own). \

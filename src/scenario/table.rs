@@ -207,14 +207,13 @@ macro_rules! reference_rows {
 #[cfg(test)]
 pub(crate) use reference_rows;
 
-/// A reference row's default: the `default(EXPR)` value; none for the other kinds (a
-/// `by_kind` line's defaults depend on the kind, and its doc says them).
+/// A line's fixed default for the reference (`None`: required, derived, by hand or by kind).
 #[cfg(test)]
 macro_rules! ref_default {
-    (default($e:expr)) => {
-        Some($e)
+    (default($d:expr)) => {
+        Some($d)
     };
-    ($kind:ident $(($e:expr))?) => {
+    ($kind:ident $(($x:expr))?) => {
         None
     };
 }
