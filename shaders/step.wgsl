@@ -338,10 +338,17 @@ fn record_evaluation(t: f32, y: Dyn) {
     }
 }
 
-// `touch_down`: lifted -> contact. The locked configuration is still in the phase-1 slots; give it
-// the velocities of the rigid rotation about the pivot (the exact inverse of the lift-off map).
+// `touch_down`: lifted -> contact. The locked configuration is still in the phase-1 slots; it is
+// moved rigidly so that the loaded side's tires carry the pivot's normal force N of the
+// start-of-step evaluation (`st._pad[0]`) and the lifted side's deepest tire just touches
+// (`freeze_landed_configuration`; kept when N <= 0), then given the velocities of the rigid
+// rotation about the pivot of the moved configuration (the inverse of the lift-off map).
 fn touch_down() {
     let s = st.pivot_side;
+    let n_pivot = st._pad[0];
+    if n_pivot > 0.0 {
+        _ = freeze_landed_configuration(s, n_pivot, 0.0);
+    }
     let omega = -s * st.y[S_ALPHA_D];
     let j = -s;
     let w_tot = P.total_weight_n;

@@ -675,7 +675,7 @@ fn switch_phase<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) -
                 }
             }
             if st.y[ALPHA] >= st.pivot_alpha_touch && st.y[ALPHA_D] > R::zero() {
-                touch_down(p, st);
+                touch_down(p, road, st);
                 return true;
             }
             false
@@ -712,10 +712,20 @@ fn switch_phase<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) -
     }
 }
 
-/// Lifted → contact: the locked configuration is still in the phase-1 slots; give it the velocities
-/// of the rigid rotation about the pivot (the exact inverse of the lift-off map).
-fn touch_down<R: Real>(p: &Params<R>, st: &mut State<R>) {
+/// Lifted → contact (docs/model.md §1.3, touch-down; §1.4 (g)): the locked configuration is still
+/// in the phase-1 slots. It is first moved rigidly ([`freeze_landed_configuration`]: every roll by
+/// `Δφ`, every heave by `Δz`, springs and bars keep their state) so that the loaded side's tires
+/// carry the pivot's normal force `N` of this start-of-step evaluation and the lifted side's
+/// deepest tire just touches — the tire load continues the pivot's instead of stepping to the
+/// loads of the lift-off or landing that froze the configuration. (With `N ≤ 0` the pivot carries
+/// nothing the tires could take over, and the configuration is kept.) Then the velocities of the
+/// rigid rotation about the pivot of the moved configuration (the inverse of the lift-off map).
+fn touch_down<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) {
     let s = st.pivot_side;
+    let n_pivot = st.pivot_normal();
+    if n_pivot > R::zero() {
+        freeze_landed_configuration(p, road, &mut st.y, s, n_pivot, R::zero());
+    }
     let omega = -s * st.y[ALPHA_D];
     let j = -s;
     let w_tot = p.total_weight_n;

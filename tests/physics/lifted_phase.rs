@@ -901,9 +901,9 @@ fn a_landing_from_the_air_hands_over_to_road_contact_without_a_jump() {
     // landing bounces on and never settles onto the pivot), released 10 mm above the road at 20°
     // of roll turning at 1 rad/s towards its right wheels: it lands on the right wheel line,
     // settles onto the pivot, falls back and touches down into road contact. The landing freezes
-    // the actual configuration (step::freeze_landed_configuration): at touch-down the inner tires
-    // just touch and the outer tires carry the wheel line's load, so the elastic tire load starts
-    // where the lifted pivot's normal force was.
+    // the actual configuration (step::freeze_landed_configuration) and touch-down moves it to the
+    // pivot's normal force: the inner tires just touch and the outer tires carry N, so the
+    // elastic tire load starts where the lifted pivot's normal force was.
     let mut p = near_rigid_damped_tires();
     p.init_roll_rad = 20f64.to_radians();
     p.init_roll_rate_rps = 1.0;
@@ -993,10 +993,10 @@ fn a_landing_from_the_air_hands_over_to_road_contact_without_a_jump() {
             <= (rollsweep::model::step::LANDING_FORCE_TOLERANCE + 0.01) * n_land,
         "landing: wheel line {f_wheel} N, pivot {n_land} N"
     );
-    // Touch-down: the tires start from the landing's deflections — the inner ones just touching,
-    // the outer ones carrying the wheel line's spring force K δ at the hand-over (the frozen
-    // static configuration gave the whole weight on both sides) — as after a lift-off; the step
-    // from the pivot's normal force at touch-down is its change over the lifted episode.
+    // Touch-down: the landing's configuration moved rigidly to the pivot's normal force at
+    // touch-down (docs/model.md §1.4 (g)) — the inner tires just touching, the outer ones
+    // carrying N, not the wheel line's K δ of the hand-over 67 ms earlier (nor, as the frozen
+    // static configuration did, the whole weight on both sides).
     let (n_td, elastic) = (maps[n - 1].3, maps[n - 1].4);
     println!(
         "touch-down: tires {elastic:.1} N, landing's K δ {k_delta:.1} N, pivot at touch-down \
@@ -1004,8 +1004,8 @@ fn a_landing_from_the_air_hands_over_to_road_contact_without_a_jump() {
         p.total_weight_n
     );
     assert!(
-        (elastic - k_delta).abs() <= 1e-3 * k_delta,
-        "touch-down: tires {elastic} N, the landing's K δ {k_delta} N"
+        (elastic - n_td).abs() <= 1e-6 * n_td,
+        "touch-down: tires {elastic} N, the pivot's N {n_td} N"
     );
 }
 
@@ -1074,6 +1074,308 @@ fn the_landing_configuration_meets_its_two_conditions_on_every_bundled_vehicle_k
                     "{name}: {loaded} N, wanted {force} N"
                 );
             }
+        }
+    }
+}
+
+/// Road contact moving as a rigid rotation `omega` (> 0 towards side `s`: right side down for
+/// s = +1) about the contact line of side `s`, standing, no maneuver.
+fn rolling_towards(p: &Params<f64>, s: f64, omega: f64) -> State<f64> {
+    let mut st = initial_state(p);
+    let (mut y_p, mut lever) = (0.0, 0.0);
+    for i in 0..p.axle_count() {
+        let a = &p.axles[i];
+        let share = rollsweep::model::lifted::axle_share(p, i);
+        y_p += share * (-s * a.half_track_m);
+        lever += share * a.roll_centre_height_m;
+    }
+    let w = s * omega;
+    st.y[slot::V] = -w * lever;
+    st.y[slot::PHI_D] = w;
+    st.y[slot::ZS_D] = -w * y_p;
+    for i in 0..p.axle_count() {
+        st.y[slot::phiu_d(i)] = w;
+        st.y[slot::zu_d(i)] = -w * y_p;
+    }
+    st
+}
+
+/// One touch-down (lifted → road contact) as the map leaves it.
+#[derive(Debug)]
+struct TouchDown {
+    t: f64,
+    /// Pivot side s.
+    s: f64,
+    /// The pivot's normal force of the lifted start-of-step evaluation, N.
+    n: f64,
+    /// The frozen configuration's loaded-side elastic load (what touch-down restored before), N.
+    frozen: f64,
+    /// After the map: loaded side's recorded tire load (elastic + damping), its elastic load, the
+    /// lifted side's recorded and elastic load, N.
+    loaded: f64,
+    loaded_elastic: f64,
+    lifted: f64,
+    lifted_elastic: f64,
+    /// The lifted side's deepest tire deflection after the map and in the frozen configuration, m.
+    deepest: f64,
+    deepest_frozen: f64,
+    /// The rigid move Δφ (rad) and the roll and CG jumps lifted pose → restored pose (rad, m).
+    d_phi: f64,
+    roll_jump: f64,
+    cg_jump: (f64, f64),
+    /// The lifted pose's overshoot past α_td within the step, rad.
+    overshoot: f64,
+    /// Energy change across the map (`phase_energy`), J.
+    d_e: f64,
+}
+
+/// Side loads of a road-contact state: (recorded by its start-of-step evaluation, elastic) for the
+/// left and the right side, N.
+fn side_loads(p: &Params<f64>, st: &State<f64>) -> [(f64, f64); 2] {
+    let road = RoadView::flat();
+    let mut probe = *st;
+    evaluate_and_switch(p, &road, &mut probe);
+    let mut out = [(0.0, 0.0); 2];
+    for i in 0..p.axle_count() {
+        let a = &p.axles[i];
+        for (side, left) in [(0, true), (1, false)] {
+            let d = rollsweep::model::contact::tire_deflection(p, &st.y, &road, i, left);
+            out[side].0 += probe.fz[2 * i + side];
+            out[side].1 += a.tire_vertical_stiffness_npm * a.tires_per_side * d.max(0.0);
+        }
+    }
+    out
+}
+
+/// Runs `st` for `t_end` s and returns its touch-downs, and for each lift-off the total tire load
+/// of the last road-contact evaluation and the pivot's normal force of the first lifted one, N.
+fn touch_downs(
+    p: &Params<f64>,
+    mut st: State<f64>,
+    t_end: f64,
+) -> (Vec<TouchDown>, Vec<(f64, f64)>) {
+    let road = RoadView::flat();
+    let (mut tds, mut lifts) = (Vec::new(), Vec::new());
+    for _ in 0..(t_end / p.dt_s) as usize {
+        let mut probe = st;
+        let from = probe.phase();
+        let before = phase_energy(p, &probe);
+        if evaluate_and_switch(p, &road, &mut probe) {
+            let to = probe.phase();
+            if from == phase::LIFTED && to == phase::CONTACT {
+                let s = st.pivot_side;
+                let (al, r) = (st.y[slot::ALPHA], st.pivot_radius_m);
+                let (yg_l, zg_l) = (st.y[slot::Y] + s * r * al.sin(), r * al.cos());
+                let roll_l = rollsweep::model::lifted::body_roll(&st, &st.y);
+                let rv = rollsweep::model::step::rigid_view(p, &probe.y, s);
+                let loads = side_loads(p, &probe);
+                // s = +1: the left side is lifted.
+                let (ld, lf) = if s > 0.0 {
+                    (loads[1], loads[0])
+                } else {
+                    (loads[0], loads[1])
+                };
+                let frozen = side_loads(p, &{
+                    let mut c = st;
+                    c.phase = phase::CONTACT as f64;
+                    c
+                })[if s > 0.0 { 1 } else { 0 }]
+                .1;
+                let deepest_of = |y: &[f64; slot::N_DYN]| {
+                    (0..p.axle_count())
+                        .map(|i| {
+                            rollsweep::model::contact::tire_deflection(p, y, &road, i, s > 0.0)
+                        })
+                        .fold(f64::MIN, f64::max)
+                };
+                // The move is rigid: every roll by Δφ, every heave by one Δz.
+                let (dphi, dz) = (
+                    probe.y[slot::PHI] - st.y[slot::PHI],
+                    probe.y[slot::ZS] - st.y[slot::ZS],
+                );
+                for i in 0..p.axle_count() {
+                    assert!((probe.y[slot::phiu(i)] - st.y[slot::phiu(i)] - dphi).abs() < 1e-12);
+                    assert!((probe.y[slot::zu(i)] - st.y[slot::zu(i)] - dz).abs() < 1e-12);
+                }
+                tds.push(TouchDown {
+                    t: st.t,
+                    s,
+                    n: probe.pivot_normal(),
+                    frozen,
+                    loaded: ld.0,
+                    loaded_elastic: ld.1,
+                    lifted: lf.0,
+                    lifted_elastic: lf.1,
+                    deepest: deepest_of(&probe.y),
+                    deepest_frozen: deepest_of(&st.y),
+                    d_phi: probe.y[slot::PHI] - st.y[slot::PHI],
+                    roll_jump: probe.y[slot::PHI] - roll_l,
+                    cg_jump: (probe.y[slot::Y] + rv.y_g - yg_l, rv.z_g - zg_l),
+                    overshoot: s * (st.pivot_alpha_touch - al),
+                    d_e: phase_energy(p, &probe) - before,
+                });
+            } else if from == phase::CONTACT && to == phase::LIFTED {
+                let l = side_loads(p, &st);
+                let mut q = probe;
+                evaluate_and_switch(p, &road, &mut q);
+                lifts.push((l[0].0 + l[1].0, q.pivot_normal()));
+            }
+        }
+        step(p, &road, &mut st);
+        if st.phase() == phase::ROLLED {
+            break;
+        }
+    }
+    (tds, lifts)
+}
+
+/// A vehicle standing, no maneuver, on a flat road.
+fn standing(mut p: Params<f64>) -> Params<f64> {
+    p.maneuver_kind = maneuver_kind::NONE as f64;
+    p.init_speed_mps = 0.0;
+    p.speed_target_mps = 0.0;
+    p.speed_mode = 1.0;
+    p.curb_active = 0.0;
+    p.finalize();
+    p
+}
+
+#[test]
+fn touch_down_hands_the_pivots_normal_force_to_the_tires() {
+    // docs/model.md §1.4 (g): at touch-down the frozen configuration is moved rigidly so that the
+    // loaded side's tires carry the pivot's normal force N and the lifted side's deepest tire just
+    // touches. Each vehicle starts in road contact rolling towards one side at a fraction of its
+    // critical roll rate, lifts off, falls back and touches down (both sides).
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let scenario = |f: &str| {
+        rollsweep::scenario::load(&root.join(f))
+            .unwrap()
+            .params_for(0.0, 0.0)
+    };
+    let vehicles = [
+        ("near-rigid car", standing(near_rigid(1.0)), 0.0),
+        (
+            "BMW 320i",
+            standing(scenario("passenger_car_fishhook.toml")),
+            0.0,
+        ),
+        (
+            "8-axle truck",
+            standing(scenario("heavy_duty_ramp.toml")),
+            0.0,
+        ),
+    ];
+    for (name, p, _) in &vehicles {
+        let wc = rollsweep::model::boundary::critical_roll_rate(
+            p.total_mass_kg,
+            p.rigid_roll_inertia_kgm2,
+            p.tip_radius_m,
+            p.gravity_mps2,
+            p.tip_angle_rad,
+        );
+        for s in [1.0, -1.0] {
+            let mut seen = 0;
+            let mut worst = (0.0f64, 0.0f64, 0.0f64);
+            for f in [0.6, 0.8, 0.9, 1.0, 1.1, 1.2] {
+                let (tds, lifts) = touch_downs(p, rolling_towards(p, s, f * wc), 4.0);
+                for (load, n) in &lifts {
+                    println!(
+                        "{name} s {s} {f}·ω_c: lift-off tire load {load:.1} N → pivot N {n:.1} N"
+                    );
+                }
+                for td in &tds {
+                    // Small-angle move (1.8) with N: outer deflections + s t̄ Δφ − Δz, inner
+                    // − s t̄ Δφ − Δz; the inner deepest to 0, the outer load to N.
+                    let k_out: f64 = p.axles[..p.axle_count()]
+                        .iter()
+                        .map(|a| a.tire_vertical_stiffness_npm * a.tires_per_side)
+                        .sum();
+                    let pred = td.s * ((td.n - td.frozen) / k_out + td.deepest_frozen)
+                        / (2.0 * p.mean_half_track_m);
+                    println!(
+                        "{name} s {s} {f}·ω_c: t {:.4} N {:.1} frozen {:.1} loaded {:.1} \
+                         (elastic {:.1}) lifted side {:.1} (elastic {:.1e}) deepest {:.1e} \
+                         frozen deepest {:.2} mm; Δφ {:.3} mrad (small-angle {:.3}), \
+                         overshoot {:.3} mrad, roll jump {:.3} mrad, CG jump ({:.2}, {:.2}) mm, \
+                         ΔE {:.3} J",
+                        td.t,
+                        td.n,
+                        td.frozen,
+                        td.loaded,
+                        td.loaded_elastic,
+                        td.lifted,
+                        td.lifted_elastic,
+                        td.deepest,
+                        1e3 * td.deepest_frozen,
+                        1e3 * td.d_phi,
+                        1e3 * pred,
+                        1e3 * td.overshoot,
+                        1e3 * td.roll_jump,
+                        1e3 * td.cg_jump.0,
+                        1e3 * td.cg_jump.1,
+                        td.d_e
+                    );
+                    // The tires' elastic load is the pivot's N (the Newton solve converged), the
+                    // lifted side's deepest tire just touches.
+                    let elastic = td.loaded_elastic + td.lifted_elastic;
+                    assert!(
+                        (elastic - td.n).abs() <= 1e-6 * td.n,
+                        "{name}: tires {elastic} N, pivot {} N",
+                        td.n
+                    );
+                    assert!(
+                        td.deepest.abs() < 1e-9,
+                        "{name}: inner tire at {} m",
+                        td.deepest
+                    );
+                    assert!(td.lifted_elastic.abs() < 1e-6 * td.n);
+                    // The loaded side's recorded load adds its tire dampers at the rigid
+                    // rotation's speeds (the contact points near P barely move): within 2 %.
+                    assert!(
+                        (td.loaded - td.n).abs() <= 0.02 * td.n,
+                        "{name}: loaded side {} N, pivot {} N",
+                        td.loaded,
+                        td.n
+                    );
+                    // The residual pose jump is the rigid move that takes the lifted pose's tire
+                    // deflections (the frozen ones, turned on by the overshoot past α_td) to the
+                    // loads of N: at most the load change over the stiffest... softest loaded
+                    // axle plus the frozen inner gap, over the track, plus the overshoot.
+                    let (k_min, t_min) =
+                        p.axles[..p.axle_count()]
+                            .iter()
+                            .fold((f64::MAX, f64::MAX), |(k, t), a| {
+                                (
+                                    k.min(a.tire_vertical_stiffness_npm * a.tires_per_side),
+                                    t.min(a.half_track_m),
+                                )
+                            });
+                    let move_bound = ((td.n - td.frozen).abs() / k_min + td.deepest_frozen.abs())
+                        / (2.0 * t_min);
+                    assert!(
+                        td.d_phi.abs() <= move_bound,
+                        "{name}: Δφ {} rad, bound {move_bound}",
+                        td.d_phi
+                    );
+                    assert!((td.roll_jump - (td.d_phi - td.overshoot)).abs() < 1e-9);
+                    let r = p.tip_radius_m + p.mean_half_track_m;
+                    let cg = td.cg_jump.0.hypot(td.cg_jump.1);
+                    let cg_bound = r * (move_bound + td.overshoot.abs()) + td.deepest_frozen.abs();
+                    assert!(cg <= cg_bound, "{name}: CG jump {cg} m, bound {cg_bound} m");
+                    worst.0 = worst.0.max((td.loaded - td.n).abs() / td.n);
+                    worst.1 = worst.1.max(td.roll_jump.abs());
+                    worst.2 = worst.2.max(cg);
+                    seen += 1;
+                }
+            }
+            println!(
+                "{name} s {s}: {seen} touch-downs, loaded side's recorded load within {:.2} % of N, \
+                 roll jump ≤ {:.3} mrad, CG jump ≤ {:.2} mm",
+                100.0 * worst.0,
+                1e3 * worst.1,
+                1e3 * worst.2
+            );
+            assert!(seen > 0, "{name} s {s}: no touch-down");
         }
     }
 }
