@@ -340,14 +340,22 @@ fn record_evaluation(t: f32, y: Dyn) {
 
 // `touch_down`: lifted -> contact. The locked configuration is still in the phase-1 slots; it is
 // moved rigidly so that the loaded side's tires carry the pivot's normal force N of the
-// start-of-step evaluation (`st._pad[0]`) and the lifted side's deepest tire just touches
-// (`freeze_landed_configuration`; kept when N <= 0), then given the velocities of the rigid
-// rotation about the pivot of the moved configuration (the inverse of the lift-off map).
+// start-of-step evaluation (`st._pad[0]`) while the lifted side's deepest tire keeps the
+// deflection (<= 0) it has in the lifted pose: the frozen one closed by the overshoot past α_td
+// (`freeze_landed_configuration`; the configuration is kept when N <= 0), then
+// given the velocities of the rigid rotation about the pivot of the moved configuration (the
+// inverse of the lift-off map).
 fn touch_down() {
     let s = st.pivot_side;
     let n_pivot = st._pad[0];
     if n_pivot > 0.0 {
-        _ = freeze_landed_configuration(s, n_pivot, 0.0);
+        let lifted_left = s > 0.0;
+        let over = st.y[S_ALPHA] - st.pivot_alpha_touch;
+        var gap = tire_deflection(st.y, 0u, lifted_left) + over * (P.axles[0].half_track_m + P.mean_half_track_m);
+        for (var i = 1u; i < axle_count(); i++) {
+            gap = max(gap, tire_deflection(st.y, i, lifted_left) + over * (P.axles[i].half_track_m + P.mean_half_track_m));
+        }
+        _ = freeze_landed_configuration(s, n_pivot, 0.0, min(gap, 0.0));
     }
     let omega = -s * st.y[S_ALPHA_D];
     let j = -s;
@@ -440,9 +448,9 @@ fn deflection_roll_slope(y: Dyn, i: u32, j: f32) -> f32 {
     return -(j * a.half_track_m * cos(phu) - a.unsprung_arm_m * sin(phu));
 }
 
-// dz giving the other side its load `force_other` (0: its deepest tire at deflection 0), and its
-// rate in dφ (Newton on the convex, piecewise linear load from where every tire is pressed in).
-fn landing_heave(y: Dyn, lifted_left: bool, j_in: f32, force_other: f32, k_side: f32) -> vec2<f32> {
+// dz giving the other side its load `force_other` (0: its deepest tire at deflection `gap`), and
+// its rate in dφ (Newton on the convex, piecewise linear load from where every tire is pressed in).
+fn landing_heave(y: Dyn, lifted_left: bool, j_in: f32, force_other: f32, k_side: f32, gap: f32) -> vec2<f32> {
     var dz = tire_deflection(y, 0u, lifted_left);
     var ddz = deflection_roll_slope(y, 0u, j_in);
     var d_min = dz;
@@ -454,6 +462,7 @@ fn landing_heave(y: Dyn, lifted_left: bool, j_in: f32, force_other: f32, k_side:
         }
         d_min = min(d_min, d);
     }
+    dz = dz - gap;
     if force_other > 0.0 {
         dz = d_min - force_other / k_side;
         for (var it = 0u; it < LANDING_CONFIG_ITERATIONS; it++) {
@@ -479,7 +488,7 @@ fn landing_heave(y: Dyn, lifted_left: bool, j_in: f32, force_other: f32, k_side:
     return vec2<f32>(dz, ddz);
 }
 
-fn freeze_landed_configuration(s: f32, force: f32, force_other: f32) -> f32 {
+fn freeze_landed_configuration(s: f32, force: f32, force_other: f32, gap: f32) -> f32 {
     let n = axle_count();
     let lifted_left = s > 0.0;
     let j_in = s;
@@ -491,7 +500,7 @@ fn freeze_landed_configuration(s: f32, force: f32, force_other: f32) -> f32 {
     let y0 = st.y;
     var d_phi = 0.0;
     for (var it = 0u; it < LANDING_CONFIG_ITERATIONS; it++) {
-        let h = landing_heave(moved_configuration(y0, d_phi, 0.0), lifted_left, j_in, force_other, k_side);
+        let h = landing_heave(moved_configuration(y0, d_phi, 0.0), lifted_left, j_in, force_other, k_side, gap);
         let yz = moved_configuration(y0, d_phi, h.x);
         var g = -force;
         var gp = 0.0;
@@ -509,7 +518,7 @@ fn freeze_landed_configuration(s: f32, force: f32, force_other: f32) -> f32 {
         }
         d_phi = d_phi - g / gp;
     }
-    let h = landing_heave(moved_configuration(y0, d_phi, 0.0), lifted_left, j_in, force_other, k_side);
+    let h = landing_heave(moved_configuration(y0, d_phi, 0.0), lifted_left, j_in, force_other, k_side, gap);
     st.y = moved_configuration(y0, d_phi, h.x);
     return d_phi;
 }
@@ -539,7 +548,7 @@ fn land(s: f32) {
     let roll = fb_body_roll(st.y);
     // The other wheel line's spring force (0 while it is clear of the road).
     let pt_other = fb_point(st.y, wheel_point_of_side(-s));
-    let d_phi = freeze_landed_configuration(s, wheel_line_normal(-pz, 0.0), wheel_line_normal(-pt_other.y, 0.0));
+    let d_phi = freeze_landed_configuration(s, wheel_line_normal(-pz, 0.0), wheel_line_normal(-pt_other.y, 0.0), 0.0);
     st.pivot_side = s;
     st.pivot_radius_m = r;
     st.pivot_inertia = theta;

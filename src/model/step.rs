@@ -715,16 +715,40 @@ fn switch_phase<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) -
 /// Lifted → contact (docs/model.md §1.3, touch-down; §1.4 (g)): the locked configuration is still
 /// in the phase-1 slots. It is first moved rigidly ([`freeze_landed_configuration`]: every roll by
 /// `Δφ`, every heave by `Δz`, springs and bars keep their state) so that the loaded side's tires
-/// carry the pivot's normal force `N` of this start-of-step evaluation and the lifted side's
-/// deepest tire just touches — the tire load continues the pivot's instead of stepping to the
-/// loads of the lift-off or landing that froze the configuration. (With `N ≤ 0` the pivot carries
-/// nothing the tires could take over, and the configuration is kept.) Then the velocities of the
-/// rigid rotation about the pivot of the moved configuration (the inverse of the lift-off map).
+/// carry the pivot's normal force `N` of this start-of-step evaluation while the lifted side's
+/// deepest tire keeps the deflection it has in the lifted pose (its gap, ≤ 0; pressed in, it just
+/// touches) — the tire load continues the pivot's instead of stepping to the loads of the lift-off
+/// or landing that froze the configuration, and the pose moves only by what the load change
+/// needs. (With `N ≤ 0` the pivot carries nothing the tires could take over, and the
+/// configuration is kept.) Then the velocities of the rigid rotation about the pivot of the moved
+/// configuration (the inverse of the lift-off map).
 fn touch_down<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) {
     let s = st.pivot_side;
     let n_pivot = st.pivot_normal();
     if n_pivot > R::zero() {
-        freeze_landed_configuration(p, road, &mut st.y, s, n_pivot, R::zero());
+        // The lifted side keeps the gap its deepest tire has in the lifted pose on the road under
+        // it now: the frozen configuration's, closed by the pose's overshoot past α_td (turned
+        // about P, the tire `t_i + t̄` away; to first order); a tire that would be pressed in
+        // just touches.
+        let lifted_left = s > R::zero();
+        let over = st.y[ALPHA] - st.pivot_alpha_touch;
+        let gap_of = |i: usize| {
+            contact::tire_deflection(p, &st.y, road, i, lifted_left)
+                + over * (p.axles[i].half_track_m + p.mean_half_track_m)
+        };
+        let mut gap = gap_of(0);
+        for i in 1..p.axle_count() {
+            gap = gap.max(gap_of(i));
+        }
+        freeze_landed_configuration(
+            p,
+            road,
+            &mut st.y,
+            s,
+            n_pivot,
+            R::zero(),
+            gap.min(R::zero()),
+        );
     }
     let omega = -s * st.y[ALPHA_D];
     let j = -s;
@@ -910,6 +934,7 @@ fn land<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>, s: R) {
         s,
         freebody::wheel_line_normal(p, -pz, R::zero()),
         freebody::wheel_line_normal(p, -pz_other, R::zero()),
+        R::zero(),
     );
     st.pivot_side = s;
     st.pivot_radius_m = r;
@@ -933,8 +958,10 @@ const LANDING_CONFIG_ITERATIONS: usize = 6;
 /// every heave (`z_s`, `z_u,i`) by `Δz`, so springs and bars keep their state — to the pose in
 /// which the loaded side's tires carry `force` in total and the tires of the other side `s`
 /// (left for s = +1) carry `force_other`: that side's wheel line's spring force, 0 while it is
-/// clear of the road, when its deepest tire just touches (deflection 0, the others clear). The
-/// forces are the wheel lines' `K δ`: the tires start from the landing's actual deflections.
+/// clear of the road, when its deepest tire has the deflection `gap` (≤ 0; 0: it just touches,
+/// the others clear). At a landing the forces are the wheel lines' `K δ` and `gap` is 0: the tires
+/// start from the landing's actual deflections; at a touch-down `force` is the pivot's normal
+/// force and `gap` the lifted side's ([`touch_down`]).
 /// Newton on `Δφ`, with `Δz(Δφ)` in closed form (the other side clear) or by Newton on the
 /// convex, piecewise linear load of that side (from where every tire is pressed in: monotone).
 /// Returns `Δφ`.
@@ -945,6 +972,7 @@ pub fn freeze_landed_configuration<R: Real>(
     s: R,
     force: R,
     force_other: R,
+    gap: R,
 ) -> R {
     let n = p.axle_count();
     let lifted_left = s > R::zero();
@@ -970,8 +998,8 @@ pub fn freeze_landed_configuration<R: Real>(
     for a in &p.axles[..n] {
         k_side = k_side + a.tire_vertical_stiffness_npm * a.tires_per_side;
     }
-    // Δz that gives the other side its load `force_other` (0: its deepest tire at deflection 0),
-    // and its rate in Δφ.
+    // Δz that gives the other side its load `force_other` (0: its deepest tire at deflection
+    // `gap`), and its rate in Δφ.
     let heave = |yr: &[R; N_DYN]| {
         let mut dz = contact::tire_deflection(p, yr, road, 0, lifted_left);
         let mut ddz = slope(yr, 0, j_in);
@@ -984,6 +1012,7 @@ pub fn freeze_landed_configuration<R: Real>(
             }
             d_min = d_min.min(d);
         }
+        dz = dz - gap;
         if force_other > R::zero() {
             // Σ_i k_i max(d_i − Δz, 0) = force_other: from every tire pressed in (the load there
             // is ≥ force_other), Newton moves monotonically onto the root of this convex function.

@@ -1037,6 +1037,7 @@ fn the_landing_configuration_meets_its_two_conditions_on_every_bundled_vehicle_k
                     s,
                     force,
                     force_other,
+                    0.0,
                 );
                 let defl = |i: usize, left: bool| {
                     rollsweep::model::contact::tire_deflection(&p, &y, &road, i, left)
@@ -1116,9 +1117,10 @@ struct TouchDown {
     loaded_elastic: f64,
     lifted: f64,
     lifted_elastic: f64,
-    /// The lifted side's deepest tire deflection after the map and in the frozen configuration, m.
+    /// The lifted side's deepest tire deflection after the map and in the lifted pose (the frozen
+    /// configuration's, closed by the overshoot past α_td about P; first order), m.
     deepest: f64,
-    deepest_frozen: f64,
+    gap_lifted: f64,
     /// The rigid move Δφ (rad) and the roll and CG jumps lifted pose → restored pose (rad, m).
     d_phi: f64,
     roll_jump: f64,
@@ -1207,7 +1209,13 @@ fn touch_downs(
                     lifted: lf.0,
                     lifted_elastic: lf.1,
                     deepest: deepest_of(&probe.y),
-                    deepest_frozen: deepest_of(&st.y),
+                    gap_lifted: (0..p.axle_count())
+                        .map(|i| {
+                            rollsweep::model::contact::tire_deflection(p, &st.y, &road, i, s > 0.0)
+                                + (al - st.pivot_alpha_touch)
+                                    * (p.axles[i].half_track_m + p.mean_half_track_m)
+                        })
+                        .fold(f64::MIN, f64::max),
                     d_phi: probe.y[slot::PHI] - st.y[slot::PHI],
                     roll_jump: probe.y[slot::PHI] - roll_l,
                     cg_jump: (probe.y[slot::Y] + rv.y_g - yg_l, rv.z_g - zg_l),
@@ -1284,19 +1292,19 @@ fn touch_down_hands_the_pivots_normal_force_to_the_tires() {
                     );
                 }
                 for td in &tds {
-                    // Small-angle move (1.8) with N: outer deflections + s t̄ Δφ − Δz, inner
-                    // − s t̄ Δφ − Δz; the inner deepest to 0, the outer load to N.
+                    // Small-angle move (1.9): outer deflections + s t̄ Δφ − Δz, inner − s t̄ Δφ − Δz;
+                    // the inner deepest keeps its gap (≤ 0), the outer load goes to N.
                     let k_out: f64 = p.axles[..p.axle_count()]
                         .iter()
                         .map(|a| a.tire_vertical_stiffness_npm * a.tires_per_side)
                         .sum();
-                    let pred = td.s * ((td.n - td.frozen) / k_out + td.deepest_frozen)
+                    let pred = td.s * ((td.n - td.frozen) / k_out + td.gap_lifted.max(0.0))
                         / (2.0 * p.mean_half_track_m);
                     println!(
                         "{name} s {s} {f}·ω_c: t {:.4} N {:.1} frozen {:.1} loaded {:.1} \
                          (elastic {:.1}) lifted side {:.1} (elastic {:.1e}) deepest {:.1e} \
-                         frozen deepest {:.2} mm; Δφ {:.3} mrad (small-angle {:.3}), \
-                         overshoot {:.3} mrad, roll jump {:.3} mrad, CG jump ({:.2}, {:.2}) mm, \
+                         lifted pose's gap {:.2} mm; Δφ {:.3} mrad, overshoot {:.3} mrad, roll \
+                         jump {:.3} mrad (small-angle {:.3}), CG jump ({:.2}, {:.2}) mm, \
                          ΔE {:.3} J",
                         td.t,
                         td.n,
@@ -1306,26 +1314,27 @@ fn touch_down_hands_the_pivots_normal_force_to_the_tires() {
                         td.lifted,
                         td.lifted_elastic,
                         td.deepest,
-                        1e3 * td.deepest_frozen,
+                        1e3 * td.gap_lifted,
                         1e3 * td.d_phi,
-                        1e3 * pred,
                         1e3 * td.overshoot,
                         1e3 * td.roll_jump,
+                        1e3 * pred,
                         1e3 * td.cg_jump.0,
                         1e3 * td.cg_jump.1,
                         td.d_e
                     );
                     // The tires' elastic load is the pivot's N (the Newton solve converged), the
-                    // lifted side's deepest tire just touches.
+                    // lifted side's deepest tire keeps its gap (it just touches if it did).
                     let elastic = td.loaded_elastic + td.lifted_elastic;
                     assert!(
                         (elastic - td.n).abs() <= 1e-6 * td.n,
                         "{name}: tires {elastic} N, pivot {} N",
                         td.n
                     );
+                    let gap = td.gap_lifted.min(0.0);
                     assert!(
-                        td.deepest.abs() < 1e-9,
-                        "{name}: inner tire at {} m",
+                        (td.deepest - gap).abs() < 1e-9,
+                        "{name}: inner tire at {} m, gap {gap} m",
                         td.deepest
                     );
                     assert!(td.lifted_elastic.abs() < 1e-6 * td.n);
@@ -1337,10 +1346,11 @@ fn touch_down_hands_the_pivots_normal_force_to_the_tires() {
                         td.loaded,
                         td.n
                     );
-                    // The residual pose jump is the rigid move that takes the lifted pose's tire
-                    // deflections (the frozen ones, turned on by the overshoot past α_td) to the
-                    // loads of N: at most the load change over the stiffest... softest loaded
-                    // axle plus the frozen inner gap, over the track, plus the overshoot.
+                    // The residual pose jump (lifted pose → restored configuration) is the rigid
+                    // turn about the lifted side's deepest tire that takes the loaded side from its
+                    // frozen load to N: at most the load change over the softest axle's tires (plus
+                    // a pressed-in inner tire's depth), over the track, up to second order in the
+                    // overshoot past α_td (0.01 mrad).
                     let (k_min, t_min) =
                         p.axles[..p.axle_count()]
                             .iter()
@@ -1350,17 +1360,17 @@ fn touch_down_hands_the_pivots_normal_force_to_the_tires() {
                                     t.min(a.half_track_m),
                                 )
                             });
-                    let move_bound = ((td.n - td.frozen).abs() / k_min + td.deepest_frozen.abs())
-                        / (2.0 * t_min);
-                    assert!(
-                        td.d_phi.abs() <= move_bound,
-                        "{name}: Δφ {} rad, bound {move_bound}",
-                        td.d_phi
-                    );
+                    let move_bound =
+                        ((td.n - td.frozen).abs() / k_min + td.gap_lifted.max(0.0)) / (2.0 * t_min);
                     assert!((td.roll_jump - (td.d_phi - td.overshoot)).abs() < 1e-9);
+                    assert!(
+                        td.roll_jump.abs() <= move_bound + 1e-5,
+                        "{name}: roll jump {} rad, bound {move_bound}",
+                        td.roll_jump
+                    );
                     let r = p.tip_radius_m + p.mean_half_track_m;
                     let cg = td.cg_jump.0.hypot(td.cg_jump.1);
-                    let cg_bound = r * (move_bound + td.overshoot.abs()) + td.deepest_frozen.abs();
+                    let cg_bound = r * (move_bound + 1e-5);
                     assert!(cg <= cg_bound, "{name}: CG jump {cg} m, bound {cg_bound} m");
                     worst.0 = worst.0.max((td.loaded - td.n).abs() / td.n);
                     worst.1 = worst.1.max(td.roll_jump.abs());
