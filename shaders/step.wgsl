@@ -340,22 +340,30 @@ fn record_evaluation(t: f32, y: Dyn) {
 
 // `touch_down`: lifted -> contact. The locked configuration is still in the phase-1 slots; it is
 // moved rigidly so that the loaded side's tires carry the pivot's normal force N of the
-// start-of-step evaluation (`st._pad[0]`) while the lifted side's deepest tire keeps the
-// deflection (<= 0) it has in the lifted pose: the frozen one closed by the overshoot past α_td
+// start-of-step evaluation (`st._pad[0]`) while the lifted side's deepest tire keeps its
+// deflection (`touch_down_gap`)
 // (`freeze_landed_configuration`; the configuration is kept when N <= 0), then
 // given the velocities of the rigid rotation about the pivot of the moved configuration (the
 // inverse of the lift-off map).
+// The deflection a lifted-side tire keeps at touch-down (`touch_down`, step.rs): pressed in, its
+// own; clear, its gap closed by the overshoot past α_td (about P, `t_i + t̄` away) up to touching.
+fn touch_down_gap(i: u32, lifted_left: bool, over: f32) -> f32 {
+    let d = tire_deflection(st.y, i, lifted_left);
+    let lever = P.axles[i].half_track_m + P.mean_half_track_m;
+    return max(d, min(d + over * lever, 0.0));
+}
+
 fn touch_down() {
     let s = st.pivot_side;
     let n_pivot = st._pad[0];
     if n_pivot > 0.0 {
         let lifted_left = s > 0.0;
         let over = st.y[S_ALPHA] - st.pivot_alpha_touch;
-        var gap = tire_deflection(st.y, 0u, lifted_left) + over * (P.axles[0].half_track_m + P.mean_half_track_m);
+        var gap = touch_down_gap(0u, lifted_left, over);
         for (var i = 1u; i < axle_count(); i++) {
-            gap = max(gap, tire_deflection(st.y, i, lifted_left) + over * (P.axles[i].half_track_m + P.mean_half_track_m));
+            gap = max(gap, touch_down_gap(i, lifted_left, over));
         }
-        _ = freeze_landed_configuration(s, n_pivot, 0.0, min(gap, 0.0));
+        _ = freeze_landed_configuration(s, n_pivot, 0.0, gap);
     }
     let omega = -s * st.y[S_ALPHA_D];
     let j = -s;

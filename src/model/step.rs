@@ -716,39 +716,34 @@ fn switch_phase<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) -
 /// in the phase-1 slots. It is first moved rigidly ([`freeze_landed_configuration`]: every roll by
 /// `Δφ`, every heave by `Δz`, springs and bars keep their state) so that the loaded side's tires
 /// carry the pivot's normal force `N` of this start-of-step evaluation while the lifted side's
-/// deepest tire keeps the deflection it has in the lifted pose (its gap, ≤ 0; pressed in, it just
-/// touches) — the tire load continues the pivot's instead of stepping to the loads of the lift-off
-/// or landing that froze the configuration, and the pose moves only by what the load change
-/// needs. (With `N ≤ 0` the pivot carries nothing the tires could take over, and the
+/// deepest tire keeps the deflection it has in the lifted pose (≈ 0 after a lift-off: it just
+/// touches) — the loaded side's load continues the pivot's instead of stepping to the loads of
+/// the lift-off or landing that froze the configuration, every tire starts from its actual
+/// deflection, and the pose moves only by what the load change needs. (With `N ≤ 0` the pivot carries nothing the tires could take over, and the
 /// configuration is kept.) Then the velocities of the rigid rotation about the pivot of the moved
 /// configuration (the inverse of the lift-off map).
 fn touch_down<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) {
     let s = st.pivot_side;
     let n_pivot = st.pivot_normal();
     if n_pivot > R::zero() {
-        // The lifted side keeps the gap its deepest tire has in the lifted pose on the road under
-        // it now: the frozen configuration's, closed by the pose's overshoot past α_td (turned
-        // about P, the tire `t_i + t̄` away; to first order); a tire that would be pressed in
-        // just touches.
+        // The lifted side keeps the deflection its deepest tire has on the road under it now: a
+        // tire pressed in (> 0: a landing handed over while that side's wheel line still
+        // touched, or the road rose under it) keeps it, a clear one (≤ 0) its gap closed by the
+        // pose's overshoot past α_td (turned about P, the tire `t_i + t̄` away; to first order)
+        // up to touching — the overshoot is the step's late detection of the touching pose, not a
+        // penetration. So every tire starts from its actual deflection.
         let lifted_left = s > R::zero();
         let over = st.y[ALPHA] - st.pivot_alpha_touch;
         let gap_of = |i: usize| {
-            contact::tire_deflection(p, &st.y, road, i, lifted_left)
-                + over * (p.axles[i].half_track_m + p.mean_half_track_m)
+            let d = contact::tire_deflection(p, &st.y, road, i, lifted_left);
+            let lever = p.axles[i].half_track_m + p.mean_half_track_m;
+            d.max((d + over * lever).min(R::zero()))
         };
         let mut gap = gap_of(0);
         for i in 1..p.axle_count() {
             gap = gap.max(gap_of(i));
         }
-        freeze_landed_configuration(
-            p,
-            road,
-            &mut st.y,
-            s,
-            n_pivot,
-            R::zero(),
-            gap.min(R::zero()),
-        );
+        freeze_landed_configuration(p, road, &mut st.y, s, n_pivot, R::zero(), gap);
     }
     let omega = -s * st.y[ALPHA_D];
     let j = -s;
@@ -958,8 +953,8 @@ const LANDING_CONFIG_ITERATIONS: usize = 6;
 /// every heave (`z_s`, `z_u,i`) by `Δz`, so springs and bars keep their state — to the pose in
 /// which the loaded side's tires carry `force` in total and the tires of the other side `s`
 /// (left for s = +1) carry `force_other`: that side's wheel line's spring force, 0 while it is
-/// clear of the road, when its deepest tire has the deflection `gap` (≤ 0; 0: it just touches,
-/// the others clear). At a landing the forces are the wheel lines' `K δ` and `gap` is 0: the tires
+/// clear of the road, when its deepest tire has the deflection `gap` (0: it just touches, the
+/// others clear; at a touch-down the lifted pose's, of either sign). At a landing the forces are the wheel lines' `K δ` and `gap` is 0: the tires
 /// start from the landing's actual deflections; at a touch-down `force` is the pivot's normal
 /// force and `gap` the lifted side's ([`touch_down`]).
 /// Newton on `Δφ`, with `Δz(Δφ)` in closed form (the other side clear) or by Newton on the

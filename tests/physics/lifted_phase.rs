@@ -1117,8 +1117,8 @@ struct TouchDown {
     loaded_elastic: f64,
     lifted: f64,
     lifted_elastic: f64,
-    /// The lifted side's deepest tire deflection after the map and in the lifted pose (the frozen
-    /// configuration's, closed by the overshoot past α_td about P; first order), m.
+    /// The lifted side's deepest tire deflection after the map and the one the map keeps (the
+    /// frozen configuration's, a clear one closed by the overshoot past α_td up to 0), m.
     deepest: f64,
     gap_lifted: f64,
     /// The rigid move Δφ (rad) and the roll and CG jumps lifted pose → restored pose (rad, m).
@@ -1211,9 +1211,15 @@ fn touch_downs(
                     deepest: deepest_of(&probe.y),
                     gap_lifted: (0..p.axle_count())
                         .map(|i| {
-                            rollsweep::model::contact::tire_deflection(p, &st.y, &road, i, s > 0.0)
-                                + (al - st.pivot_alpha_touch)
-                                    * (p.axles[i].half_track_m + p.mean_half_track_m)
+                            let d = rollsweep::model::contact::tire_deflection(
+                                p,
+                                &st.y,
+                                &road,
+                                i,
+                                s > 0.0,
+                            );
+                            let lever = p.axles[i].half_track_m + p.mean_half_track_m;
+                            d.max((d + (al - st.pivot_alpha_touch) * lever).min(0.0))
                         })
                         .fold(f64::MIN, f64::max),
                     d_phi: probe.y[slot::PHI] - st.y[slot::PHI],
@@ -1298,8 +1304,7 @@ fn touch_down_hands_the_pivots_normal_force_to_the_tires() {
                         .iter()
                         .map(|a| a.tire_vertical_stiffness_npm * a.tires_per_side)
                         .sum();
-                    let pred = td.s * ((td.n - td.frozen) / k_out + td.gap_lifted.max(0.0))
-                        / (2.0 * p.mean_half_track_m);
+                    let pred = td.s * (td.n - td.frozen) / k_out / (2.0 * p.mean_half_track_m);
                     println!(
                         "{name} s {s} {f}·ω_c: t {:.4} N {:.1} frozen {:.1} loaded {:.1} \
                          (elastic {:.1}) lifted side {:.1} (elastic {:.1e}) deepest {:.1e} \
@@ -1323,21 +1328,26 @@ fn touch_down_hands_the_pivots_normal_force_to_the_tires() {
                         1e3 * td.cg_jump.1,
                         td.d_e
                     );
-                    // The tires' elastic load is the pivot's N (the Newton solve converged), the
-                    // lifted side's deepest tire keeps its gap (it just touches if it did).
-                    let elastic = td.loaded_elastic + td.lifted_elastic;
+                    // The loaded side's elastic load is the pivot's N (the Newton solve converged);
+                    // the lifted side's deepest tire keeps its deflection (clear after these
+                    // lift-offs, its gap closed by the overshoot past α_td up to touching), so
+                    // that side starts unloaded.
                     assert!(
-                        (elastic - td.n).abs() <= 1e-6 * td.n,
-                        "{name}: tires {elastic} N, pivot {} N",
+                        (td.loaded_elastic - td.n).abs() <= 1e-6 * td.n,
+                        "{name}: tires {} N, pivot {} N",
+                        td.loaded_elastic,
                         td.n
                     );
-                    let gap = td.gap_lifted.min(0.0);
                     assert!(
-                        (td.deepest - gap).abs() < 1e-9,
-                        "{name}: inner tire at {} m, gap {gap} m",
-                        td.deepest
+                        (td.deepest - td.gap_lifted).abs() < 1e-9,
+                        "{name}: inner tire at {} m, lifted pose {} m",
+                        td.deepest,
+                        td.gap_lifted
                     );
-                    assert!(td.lifted_elastic.abs() < 1e-6 * td.n);
+                    assert!(
+                        td.gap_lifted <= 0.0 && td.lifted_elastic < 1e-6 * td.n,
+                        "{name}: {td:?}"
+                    );
                     // The loaded side's recorded load adds its tire dampers at the rigid
                     // rotation's speeds (the contact points near P barely move): within 2 %.
                     assert!(
@@ -1348,9 +1358,8 @@ fn touch_down_hands_the_pivots_normal_force_to_the_tires() {
                     );
                     // The residual pose jump (lifted pose → restored configuration) is the rigid
                     // turn about the lifted side's deepest tire that takes the loaded side from its
-                    // frozen load to N: at most the load change over the softest axle's tires (plus
-                    // a pressed-in inner tire's depth), over the track, up to second order in the
-                    // overshoot past α_td (0.01 mrad).
+                    // frozen load to N: at most the load change over the softest axle's tires, over
+                    // the track, up to second order in the overshoot past α_td (0.01 mrad).
                     let (k_min, t_min) =
                         p.axles[..p.axle_count()]
                             .iter()
@@ -1360,8 +1369,7 @@ fn touch_down_hands_the_pivots_normal_force_to_the_tires() {
                                     t.min(a.half_track_m),
                                 )
                             });
-                    let move_bound =
-                        ((td.n - td.frozen).abs() / k_min + td.gap_lifted.max(0.0)) / (2.0 * t_min);
+                    let move_bound = (td.n - td.frozen).abs() / k_min / (2.0 * t_min);
                     assert!((td.roll_jump - (td.d_phi - td.overshoot)).abs() < 1e-9);
                     assert!(
                         td.roll_jump.abs() <= move_bound + 1e-5,
