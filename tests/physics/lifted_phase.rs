@@ -776,8 +776,8 @@ fn the_curb_trip_near_its_critical_severity_switches_phase_at_most_four_times() 
     // off once the curb contact has opened and then either falls back (touch-down, at most one
     // rebound lift-off and touch-down: 4 switches) or rolls (lift-off, possibly take-off,
     // rollover: ≤ 3). No chatter: after a touch-down the wheels stay down at least 60 ms.
-    // Measured: at most 4 switches, the shortest stay in road contact after a touch-down 0.42 s
-    // (4.35 m/s); before the rule that a side falling back onto the road does not lift off,
+    // Measured: at most 4 switches, the shortest stay in road contact after a touch-down 0.328 s
+    // (4.35 m/s; 0.422 s while touch-down restored the frozen configuration); before the rule that a side falling back onto the road does not lift off,
     // 6–8 switches 1 ms apart at 3.0–4.35 m/s.
     let mut most = 0;
     let mut shortest = f64::INFINITY;
