@@ -362,6 +362,41 @@ impl<R: Real> Params<R> {
     }
 }
 
+/// The name of word `k` of `Params` (its index among the struct's reals): the field, with the
+/// axle or point index and the inner field for the nested structs (`axles[1].spring_rate_npm`),
+/// the index in an array of reals (`table_t_s[3]`). For messages that name a parameter word.
+pub fn word_name(k: usize) -> String {
+    let at = 4 * k; // byte offset in the f32 struct
+    for (name, off, size) in Params::<f32>::layout() {
+        if at < off || at >= off + size {
+            continue;
+        }
+        let inner = |layout: Vec<(&'static str, usize, usize)>, n: usize| {
+            let i = (at - off) / n;
+            let rest = (at - off) % n;
+            let field = layout
+                .iter()
+                .find(|(_, o, s)| rest >= *o && rest < o + s)
+                .map_or("?", |f| f.0);
+            format!("{name}[{i}].{field}")
+        };
+        return match name {
+            "axles" => inner(
+                AxleParams::<f32>::layout(),
+                std::mem::size_of::<AxleParams<f32>>(),
+            ),
+            "body_points" => inner(
+                BodyPoint::<f32>::layout(),
+                std::mem::size_of::<BodyPoint<f32>>(),
+            ),
+            "tire" => format!("tire, word {}", (at - off) / 4),
+            _ if size > 4 => format!("{name}[{}]", (at - off) / 4),
+            _ => name.to_string(),
+        };
+    }
+    format!("word {k}")
+}
+
 /// Views a struct made only of `R` as a slice of `R`.
 fn cast_slice_generic<T, R: Real>(x: &T) -> &[R] {
     let n = std::mem::size_of::<T>() / std::mem::size_of::<R>();
@@ -524,6 +559,29 @@ fn gas_static_compression(a: &AxleParams<f64>, force: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn word_names_follow_the_declaration() {
+        let p = Params::<f64>::default();
+        let base = &p as *const Params<f64> as usize;
+        let word = |addr: usize| (addr - base) / 8;
+        assert_eq!(
+            word_name(word(&p.sprung_mass_kg as *const f64 as usize)),
+            "sprung_mass_kg"
+        );
+        assert_eq!(
+            word_name(word(&p.axles[1].spring_rate_npm as *const f64 as usize)),
+            "axles[1].spring_rate_npm"
+        );
+        assert_eq!(
+            word_name(word(&p.table_t_s[3] as *const f64 as usize)),
+            "table_t_s[3]"
+        );
+        assert_eq!(
+            word_name(word(&p.body_points[2].z_m as *const f64 as usize)),
+            "body_points[2].z_m"
+        );
+    }
 
     #[test]
     fn layout_is_padding_free_and_16_byte_multiple_in_f32() {

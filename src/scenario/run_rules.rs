@@ -210,7 +210,10 @@ pub fn check_run_params(p: &Params<f64>, extras: &RunExtras) -> Vec<(String, Str
     if let Some(k) = words.iter().position(|w| !w.is_finite()) {
         out.push((
             String::new(),
-            format!("the run's parameters are not all finite (word {k})"),
+            format!(
+                "the run's parameters are not all finite (`{}`)",
+                crate::model::params::word_name(k)
+            ),
         ));
         return out;
     }
