@@ -255,23 +255,7 @@ fn energy_through_switches(
 /// Road contact moving as a rigid rotation `omega` about the right contact line (the test car's
 /// roll centres share one height, so the phase-1 coordinates represent it exactly).
 fn rigid_rotation_start(p: &Params<f64>, omega: f64) -> State<f64> {
-    let mut st = initial_state(p);
-    let s = 1.0;
-    let (mut y_p, mut lever) = (0.0, 0.0);
-    for i in 0..p.axle_count() {
-        let a = &p.axles[i];
-        let share = rollsweep::model::lifted::axle_share(p, i);
-        y_p += share * (-s * a.half_track_m);
-        lever += share * a.roll_centre_height_m;
-    }
-    st.y[slot::V] = -omega * lever;
-    st.y[slot::PHI_D] = omega;
-    st.y[slot::ZS_D] = -omega * y_p;
-    for i in 0..p.axle_count() {
-        st.y[slot::phiu_d(i)] = omega;
-        st.y[slot::zu_d(i)] = -omega * y_p;
-    }
-    st
+    rolling_towards(p, 1.0, omega)
 }
 
 #[test]
