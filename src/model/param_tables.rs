@@ -345,12 +345,14 @@ pub(crate) use simulation_table;
 macro_rules! maneuver_table {
     ($then:ident [$($head:tt)*]) => {
         $then! { [$($head)*]
-            /// `ramp_hold`, `j_turn`, `fishhook`, `sine_dwell`, `table` or `none`. Required.
+            /// `ramp_hold` (heavy-duty paper fig. 13), `j_turn` (NHTSA), `fishhook` (NHTSA), `sine_dwell`
+            /// (FMVSS 126), `table` or `none`. Required.
             // By hand before the table: every other field depends on it, and its absence has
             // its own messages (validate.rs `scenario`); the word is the kind's code.
             #[word = " The kind's code (`params::maneuver_kind`)."]
             kind: ManeuverKind, "-", Rule::Any, by_hand => maneuver_kind, no_sweep;
-            /// Time the steering input starts, s, ≥ 0 (not for `table`, `none`). Default 1.0.
+            /// Time the steering input starts, s, ≥ 0, before `simulation.t_end_s` (not for `table`,
+            /// `none`). Default 1.0.
             // The hook adds: before the end of the simulation.
             start_s: f64, "s", Rule::NonNegative, by_kind(|k| match k {
                 ManeuverKind::Table | ManeuverKind::None => Use::Unused,
@@ -384,13 +386,13 @@ macro_rules! maneuver_table {
                 _ => Use::Unused,
             }) => dwell_s, sweep;
             /// Fishhook: roll rate, deg/s, > 0, under which the reversal starts once the first steer is
-            /// held. Default 1.5.
+            /// held (the roll-angle peak). Default 1.5.
             reversal_roll_rate_dps: f64, "deg/s", Rule::Positive, by_kind(|k| match k {
                 ManeuverKind::Fishhook => Use::Default(defaults::FISHHOOK_REVERSAL_ROLL_RATE_DPS),
                 _ => Use::Unused,
             }) => fishhook_reversal_roll_rate_rps * DEG, sweep;
             /// `table`: rows `[t_s, swa_deg]`, 2 to 16 rows, times ≥ 0 and strictly increasing, angles
-            /// within the vehicle's `swa_max_deg`. Required for `table`.
+            /// within the vehicle's `swa_max_deg`; linear between rows, held outside. Required for `table`.
             // Rows, not a number: checked by the hook (validate.rs `steering_table`), written into
             // the table words (`table_len`, `table_t_s`, `table_swa_rad`) by hand.
             table: SteeringRows, "-", Rule::Any, by_kind(|k| match k {
@@ -406,7 +408,7 @@ pub(crate) use maneuver_table;
 macro_rules! road_table {
     ($then:ident [$($head:tt)*]) => {
         $then! { [$($head)*]
-            /// `flat` or `iso8608`. Default `flat`.
+            /// `flat` or `iso8608` (a random road per run, by inverse FFT). Default `flat`.
             // By hand before the table (the other fields depend on it); no word of its own.
             kind: RoadKind, "-", Rule::Any, by_hand => none, no_sweep;
             // The iso8608 fields below are the road spec's (`model::road::RoadSpec`, validated
@@ -434,7 +436,7 @@ macro_rules! road_table {
                 RoadKind::Iso8608 => Use::Default(defaults::ROAD_LENGTH_M),
                 RoadKind::Flat => Use::Unused,
             }) => none, no_sweep;
-            /// Grid spacing, m, > 0 (`iso8608`). Default 0.1.
+            /// Grid spacing, m, > 0, with `n_max_cycles_per_m` ≤ 1/(2·dx) (`iso8608`). Default 0.1.
             dx_m: f64, "m", Rule::Positive, by_kind(|k| match k {
                 RoadKind::Iso8608 => Use::Default(defaults::ROAD_DX_M),
                 RoadKind::Flat => Use::Unused,
@@ -444,12 +446,14 @@ macro_rules! road_table {
                 RoadKind::Iso8608 => Use::Default(DEFAULT_N_MIN),
                 RoadKind::Flat => Use::Unused,
             }) => none, no_sweep;
-            /// Highest spatial frequency with roughness, cycles/m, ≤ 1/(2·dx) (`iso8608`). Default 2.83.
+            /// Highest spatial frequency with roughness, cycles/m, > `n_min_cycles_per_m`, ≤ 1/(2·dx)
+            /// (`iso8608`). Default 2.83.
             n_max_cycles_per_m: f64, "cycles/m", Rule::Positive, by_kind(|k| match k {
                 RoadKind::Iso8608 => Use::Default(DEFAULT_N_MAX),
                 RoadKind::Flat => Use::Unused,
             }) => none, no_sweep;
-            /// `independent`, `identical` or `coherent` (`iso8608`). Default `independent`.
+            /// `independent`, `identical` (the same profile on both sides) or `coherent` (an isotropic
+            /// surface) (`iso8608`). Default `independent`.
             // An enum: the hook fills its default.
             coherence: CoherenceKind, "-", Rule::Any, by_kind(|k| match k {
                 RoadKind::Iso8608 => Use::Hand,
@@ -461,13 +465,15 @@ macro_rules! road_table {
                 RoadKind::Iso8608 => Use::Hand,
                 RoadKind::Flat => Use::Unused,
             }) => none, no_sweep;
-            /// `random` or `deterministic` (`iso8608`). Default `random`.
+            /// `random` (complex Gaussian, like a measured road) or `deterministic` (the exact PSD, random
+            /// phase) (`iso8608`). Default `random`.
             // An enum: the hook fills its default.
             amplitudes: AmplitudesKind, "-", Rule::Any, by_kind(|k| match k {
                 RoadKind::Iso8608 => Use::Hand,
                 RoadKind::Flat => Use::Unused,
             }) => none, no_sweep;
-            /// Road friction scaling μ_road / μ_tire applied to the tire's friction, > 0. Default 1.
+            /// Road friction scaling μ_road / μ_tire applied to the tire's friction, > 0 (a frictionless
+            /// road is an API-only setting). Default 1.
             // By hand before the table, so its message comes first, with a hint appended
             // (validate.rs `road`); every kind uses it.
             friction_scale: f64, "-", Rule::Positive, by_hand => road_friction_scale, sweep;
@@ -492,7 +498,7 @@ macro_rules! rollover_table {
             #[word = " 1: follow the rollover with the free-body contact model; 0: freeze at rollover."]
             follow: bool, "-", Rule::Any, by_hand => follow_rollover, no_sweep;
             /// Time-to-rollover warning level, s, > 0: a run's TTR warning (`runs.csv` `ttr_lead_s`) is
-            /// the first time its predicted time to rollover falls below it. Default 1.
+            /// the first time its predicted time to rollover (roll rate held) falls below it. Default 1.
             ttr_warning_s: f64, "s", Rule::Positive, default(defaults::TTR_WARNING_S) => ttr_warning_s, no_sweep;
         }
     };
