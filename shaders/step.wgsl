@@ -338,13 +338,6 @@ fn record_evaluation(t: f32, y: Dyn) {
     }
 }
 
-// `touch_down`: lifted -> contact. The locked configuration is still in the phase-1 slots; it is
-// moved rigidly so that the loaded side's tires carry the pivot's normal force N of the
-// start-of-step evaluation (`st._pad[0]`) while the lifted side's deepest tire keeps its
-// deflection (`touch_down_gap`)
-// (`freeze_landed_configuration`; the configuration is kept when N <= 0), then
-// given the velocities of the rigid rotation about the pivot of the moved configuration (the
-// inverse of the lift-off map).
 // The deflection a lifted-side tire keeps at touch-down (`touch_down`, step.rs): pressed in, its
 // own; clear, its gap closed by the overshoot past α_td (about P, `t_i + t̄` away) up to touching.
 fn touch_down_gap(i: u32, lifted_left: bool, over: f32) -> f32 {
@@ -353,6 +346,12 @@ fn touch_down_gap(i: u32, lifted_left: bool, over: f32) -> f32 {
     return max(d, min(d + over * lever, 0.0));
 }
 
+// `touch_down`: lifted -> contact. The locked configuration is still in the phase-1 slots; it is
+// moved rigidly (`freeze_landed_configuration`; kept when N <= 0) so that the loaded side's tires
+// carry the pivot's normal force N of the start-of-step evaluation (`st._pad[0]`) while the
+// lifted side's deepest tire keeps its deflection (`touch_down_gap`), then given the velocities
+// of the rigid rotation about the pivot of the moved configuration (the inverse of the lift-off
+// map).
 fn touch_down() {
     let s = st.pivot_side;
     let n_pivot = st._pad[0];

@@ -717,11 +717,11 @@ fn switch_phase<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) -
 /// `Δφ`, every heave by `Δz`, springs and bars keep their state) so that the loaded side's tires
 /// carry the pivot's normal force `N` of this start-of-step evaluation while the lifted side's
 /// deepest tire keeps the deflection it has in the lifted pose (≈ 0 after a lift-off: it just
-/// touches) — the loaded side's load continues the pivot's instead of stepping to the loads of
-/// the lift-off or landing that froze the configuration, every tire starts from its actual
-/// deflection, and the pose moves only by what the load change needs. (With `N ≤ 0` the pivot carries nothing the tires could take over, and the
-/// configuration is kept.) Then the velocities of the rigid rotation about the pivot of the moved
-/// configuration (the inverse of the lift-off map).
+/// touches) — the loaded side's load continues the pivot's instead of stepping to the loads of the
+/// lift-off or landing that froze the configuration, every tire starts from its actual deflection,
+/// and the pose moves only by what the load change needs. (With `N ≤ 0` the pivot carries nothing
+/// the tires could take over, and the configuration is kept.) Then the velocities of the rigid
+/// rotation about the pivot of the moved configuration (the inverse of the lift-off map).
 fn touch_down<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) {
     let s = st.pivot_side;
     let n_pivot = st.pivot_normal();
@@ -948,18 +948,17 @@ fn land<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>, s: R) {
 /// nearly linear in the roll: 3–4 reach f64 rounding on the bundled vehicles).
 const LANDING_CONFIG_ITERATIONS: usize = 6;
 
-/// The landing hand-over's road-contact configuration (docs/model.md §1.3, landing; (1.8)):
-/// moves the frozen phase-1 configuration in `y` rigidly — every roll (`φ`, `φ_u,i`) by `Δφ`,
-/// every heave (`z_s`, `z_u,i`) by `Δz`, so springs and bars keep their state — to the pose in
-/// which the loaded side's tires carry `force` in total and the tires of the other side `s`
-/// (left for s = +1) carry `force_other`: that side's wheel line's spring force, 0 while it is
-/// clear of the road, when its deepest tire has the deflection `gap` (0: it just touches, the
-/// others clear; at a touch-down the lifted pose's, of either sign). At a landing the forces are the wheel lines' `K δ` and `gap` is 0: the tires
-/// start from the landing's actual deflections; at a touch-down `force` is the pivot's normal
-/// force and `gap` the lifted side's ([`touch_down`]).
-/// Newton on `Δφ`, with `Δz(Δφ)` in closed form (the other side clear) or by Newton on the
-/// convex, piecewise linear load of that side (from where every tire is pressed in: monotone).
-/// Returns `Δφ`.
+/// The landing hand-over's road-contact configuration (docs/model.md §1.3, landing; (1.8)): moves
+/// the frozen phase-1 configuration in `y` rigidly — every roll (`φ`, `φ_u,i`) by `Δφ`, every heave
+/// (`z_s`, `z_u,i`) by `Δz`, so springs and bars keep their state — to the pose in which the loaded
+/// side's tires carry `force` in total and the tires of the other side `s` (left for s = +1) carry
+/// `force_other`: that side's wheel line's spring force, 0 while it is clear of the road, when its
+/// deepest tire has the deflection `gap` (0: it just touches, the others clear; at a touch-down the
+/// lifted pose's, of either sign). At a landing the forces are the wheel lines' `K δ` and `gap` is
+/// 0: the tires start from the landing's actual deflections; at a touch-down `force` is the pivot's
+/// normal force and `gap` the lifted side's ([`touch_down`]). Newton on `Δφ`, with `Δz(Δφ)` in
+/// closed form (the other side clear) or by Newton on the convex, piecewise linear load of that
+/// side (from where every tire is pressed in: monotone). Returns `Δφ`.
 pub fn freeze_landed_configuration<R: Real>(
     p: &Params<R>,
     road: &RoadView<R>,
