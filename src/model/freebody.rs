@@ -41,12 +41,9 @@ pub fn offset<R: Real>(p: &Params<R>, phi: R, k: usize) -> (R, R) {
     )
 }
 
-/// Position and velocity of contact point `k`: (y, z, vy, vz) — for a wheel line its tires'
-/// lowest point ([`offset`]) and the velocity of the body's material point there (the rate of the
-/// lowest point's height, the envelope of the tire surface, equals that point's vertical speed).
+/// Position and velocity (y, z, vy, vz) of the body-fixed point at offset `(yk, zk)` from the CG.
 #[inline(always)]
-pub fn point<R: Real>(p: &Params<R>, y: &[R; N_DYN], k: usize) -> (R, R, R, R) {
-    let (yk, zk) = offset(p, y[FB_PHI], k);
+fn at_offset<R: Real>(y: &[R; N_DYN], yk: R, zk: R) -> (R, R, R, R) {
     let w = y[FB_W];
     (
         y[FB_Y] + yk,
@@ -54,6 +51,15 @@ pub fn point<R: Real>(p: &Params<R>, y: &[R; N_DYN], k: usize) -> (R, R, R, R) {
         y[FB_VY] - w * zk,
         y[FB_VZ] + w * yk,
     )
+}
+
+/// Position and velocity of contact point `k`: (y, z, vy, vz) — for a wheel line its tires'
+/// lowest point ([`offset`]) and the velocity of the body's material point there (the rate of the
+/// lowest point's height, the envelope of the tire surface, equals that point's vertical speed).
+#[inline(always)]
+pub fn point<R: Real>(p: &Params<R>, y: &[R; N_DYN], k: usize) -> (R, R, R, R) {
+    let (yk, zk) = offset(p, y[FB_PHI], k);
+    at_offset(y, yk, zk)
 }
 
 /// Vertical acceleration of wheel line `k`'s lowest point (the second rate of its height, given
@@ -81,13 +87,7 @@ pub fn tread_offset<R: Real>(p: &Params<R>, phi: R, k: usize) -> (R, R) {
 #[inline(always)]
 fn tread_point<R: Real>(p: &Params<R>, y: &[R; N_DYN], k: usize) -> (R, R, R, R) {
     let (yk, zk) = tread_offset(p, y[FB_PHI], k);
-    let w = y[FB_W];
-    (
-        y[FB_Y] + yk,
-        y[FB_Z] + zk,
-        y[FB_VY] - w * zk,
-        y[FB_VZ] + w * yk,
-    )
+    at_offset(y, yk, zk)
 }
 
 /// Whether axle `i`'s tires bottom on a rim (`rim_radius_m > 0`).
@@ -132,13 +132,7 @@ fn rim_point_at<R: Real>(
     i: usize,
 ) -> (R, R, R, R) {
     let (yk, zk) = rim_offset(p, sc, k, i);
-    let w = y[FB_W];
-    (
-        y[FB_Y] + yk,
-        y[FB_Z] + zk,
-        y[FB_VY] - w * zk,
-        y[FB_VZ] + w * yk,
-    )
+    at_offset(y, yk, zk)
 }
 
 /// Bottoming force of axle `i`'s tires on one side, pressed `depth` past the bottoming point, N:
