@@ -89,7 +89,7 @@ impl Default for FitOptions {
     }
 }
 
-/// Names of the files `fit` writes.
+/// Names of the files `fit` writes (every file it may write in its output folder).
 pub const FILES: [&str; 6] = [
     "rsm.json",
     "threshold.csv",
@@ -118,16 +118,6 @@ fn input_err(e: RsmError, file: &str, opts: &FitOptions) -> FitError {
         },
     }
 }
-
-/// Every file `fit` may write in its output folder.
-const FIT_OUTPUTS: [&str; 6] = [
-    "rsm.json",
-    "threshold.csv",
-    "p_rollover_map.svg",
-    "surface_contours.svg",
-    "residuals.svg",
-    "report.html",
-];
 
 /// `rollsweep fit`.
 pub fn fit(opts: &FitOptions) -> Result<ExitCode, FitError> {
@@ -231,7 +221,7 @@ pub fn fit(opts: &FitOptions) -> Result<ExitCode, FitError> {
     );
 
     // Checked (and created) only now, so that a fit refused above leaves no folder behind.
-    crate::fsio::prepare_output_folder(&out, &FIT_OUTPUTS).map_err(|source| FitError::Output {
+    crate::fsio::prepare_output_folder(&out, &FILES).map_err(|source| FitError::Output {
         dir: out.clone(),
         source,
     })?;
