@@ -102,10 +102,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<Summary, SweepError> {
             if a != b {
                 problems.push(MergeProblem::Differs {
                     dir: d.clone(),
-                    shard: Shard {
-                        index: s.shard.index,
-                        count: s.shard.count,
-                    },
+                    shard: s.shard.shard(),
                     what,
                     value: a,
                     reference_value: b,
@@ -120,18 +117,11 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<Summary, SweepError> {
         if s.shard.count != count {
             continue;
         }
-        let want = Shard {
-            index: s.shard.index,
-            count,
-        }
-        .runs(s.cells, s.samples);
+        let want = s.shard.shard().runs(s.cells, s.samples);
         if s.shard.runs != [want.start, want.end] {
             problems.push(MergeProblem::WrongRuns {
                 dir: d.to_path_buf(),
-                shard: Shard {
-                    index: s.shard.index,
-                    count,
-                },
+                shard: s.shard.shard(),
                 want,
                 says: s.shard.runs,
             });
@@ -254,10 +244,7 @@ fn join(
         if asm.next_run() != s.shard.runs[0] {
             return Err(SweepError::ShardGap {
                 dir: d.clone(),
-                shard: Shard {
-                    index: s.shard.index,
-                    count: s.shard.count,
-                },
+                shard: s.shard.shard(),
                 starts: s.shard.runs[0],
                 before: asm.next_run(),
             });
@@ -266,10 +253,7 @@ fn join(
             .map_err(|e| match e {
                 e @ (SweepError::Unreadable { .. } | SweepError::Header { .. }) => {
                     SweepError::InShard {
-                        shard: Shard {
-                            index: s.shard.index,
-                            count: s.shard.count,
-                        },
+                        shard: s.shard.shard(),
                         source: Box::new(e),
                     }
                 }
@@ -283,10 +267,7 @@ fn join(
         if asm.next_run() != s.shard.runs[1] {
             return Err(SweepError::ShardEnd {
                 dir: d.clone(),
-                shard: Shard {
-                    index: s.shard.index,
-                    count: s.shard.count,
-                },
+                shard: s.shard.shard(),
                 should: s.shard.runs[1],
                 ends: asm.next_run(),
             });

@@ -33,6 +33,16 @@ pub struct ShardEcho {
     pub runs: [u64; 2],
 }
 
+impl ShardEcho {
+    /// The shard this output says it is.
+    pub fn shard(&self) -> crate::sweep::shard::Shard {
+        crate::sweep::shard::Shard {
+            index: self.index,
+            count: self.count,
+        }
+    }
+}
+
 /// The extra columns of `runs.csv`.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Columns {
