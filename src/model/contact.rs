@@ -156,7 +156,7 @@ pub fn tire_forces<L: lane::Lane>(
     }
     let fx = fx_w.max(-fx_max).min(fx_max);
     let ratio = fx / fx_max;
-    let scale = (L::one() - ratio * ratio).max(z).sqrt();
+    let scale = (-ratio).madd(ratio, L::one()).max(z).sqrt();
     (
         L::select(unloaded | no_peak, z, fx),
         L::select(unloaded, z, L::select(no_peak, fy * z, fy * scale)),
@@ -195,7 +195,7 @@ fn longitudinal_peak<L: lane::Lane>(c: &tire::TireCoeffs<L>, fz: L, mu: L) -> L 
     let (fz, _, _, _) = tire::limit_inputs(c, fz, L::zero(), L::zero(), L::zero());
     let fz0 = c.fnomin * c.lfzo;
     let dfz = (fz - fz0) / fz0;
-    ((c.pdx1 + c.pdx2 * dfz) * c.lmux * mu * fz).abs()
+    (c.pdx2.madd(dfz, c.pdx1) * c.lmux * mu * fz).abs()
 }
 
 /// Deflection of the tires of axle `i`, side `left`, m (positive: pressed into the road): the free
@@ -330,10 +330,12 @@ pub fn equations<L: lane::Lane, Q: RoadLookup<L>>(
             let left = side == 0;
             let j = if left { L::one() } else { -L::one() };
             // Suspension.
-            let top = zs - a.x_m * th + j * b * sphi;
-            let top_d = zsd - a.x_m * thd + j * b * cphi * phid;
-            let bot = z_u + j * b * su;
-            let bot_d = zud + j * b * cu * phud;
+            // `Lane::madd`: fused in lanes, the reference's `a·b + c` in a scalar.
+            let jb = j * b;
+            let top = jb.madd(sphi, (-a.x_m).madd(th, zs));
+            let top_d = (jb * cphi).madd(phid, (-a.x_m).madd(thd, zsd));
+            let bot = jb.madd(su, z_u);
+            let bot_d = (jb * cu).madd(phud, zud);
             let (f0, gx0) = if left {
                 (a.static_spring_left_n, a.gas_static_x_left_m)
             } else {
@@ -341,14 +343,16 @@ pub fn equations<L: lane::Lane, Q: RoadLookup<L>>(
             };
             let fs = suspension::force_of_kind(a, sh.gas[i], bot - top, bot_d - top_d, f0, gx0);
             q_zs = q_zs + fs;
-            q_th = q_th - a.x_m * fs;
-            q_phis = q_phis + fs * j * b * cphi;
+            q_th = (-a.x_m).madd(fs, q_th);
+            let fjb = fs * j * b;
+            q_phis = fjb.madd(cphi, q_phis);
             q_zu = q_zu - fs;
-            q_phu = q_phu - fs * j * b * cu;
+            q_phu = (-fjb).madd(cu, q_phu);
 
             // Tire vertical force: wheel centre height vs road, unilateral.
-            let lever_z = j * t * cu - eu * su; // ∂z_wc/∂φ_u (= lateral offset of the wheel centre)
-            let z_wc = hrc + z_u + j * t * su + eu * cu;
+            let jt = j * t;
+            let lever_z = jt.madd(cu, -(eu * su)); // ∂z_wc/∂φ_u (= lateral offset of the wheel centre)
+            let z_wc = eu.madd(cu, jt.madd(su, hrc + z_u));
             let (h, slope) = if sh.road {
                 road.height_slope(left, y[X] + a.x_m)
             } else {
@@ -363,10 +367,10 @@ pub fn equations<L: lane::Lane, Q: RoadLookup<L>>(
             let c = a.tire_vertical_damping_nspm * n_t;
             let free_radius = a.wheel_radius_m + static_load / k;
             let defl = free_radius - (z_wc - h);
-            let defl_d = slope * u - (zud + lever_z * phud);
-            let fz = (k * defl + c * defl_d).max(z);
+            let defl_d = slope.madd(u, -lever_z.madd(phud, zud));
+            let fz = k.madd(defl, c * defl_d).max(z);
             q_zu = q_zu + fz;
-            q_phu = q_phu + fz * lever_z;
+            q_phu = fz.madd(lever_z, q_phu);
             aux.fz[2 * i + side] = fz;
             if left {
                 fz_left = fz_left + fz;
@@ -375,21 +379,21 @@ pub fn equations<L: lane::Lane, Q: RoadLookup<L>>(
             }
 
             // Tire horizontal forces at the contact material point (j t, −h_rc) from the roll centre.
-            let lever_y = hrc * cu - j * t * su; // ∂y_contact/∂φ_u
-            let vx = u - j * t * r;
-            let vy = v + a.x_m * r + lever_y * phud;
-            let vxw = vx * cd + vy * sd;
-            let vyw = -vx * sd + vy * cd;
+            let lever_y = hrc.madd(cu, -(jt * su)); // ∂y_contact/∂φ_u
+            let vx = (-jt).madd(r, u);
+            let vy = lever_y.madd(phud, a.x_m.madd(r, v));
+            let vxw = vx.madd(cd, vy * sd);
+            let vyw = vy.madd(cd, -vx * sd);
             let alpha = vyw.atan2(vxw.abs().max(L::c(SLIP_SPEED_MIN)));
             let roll_res = p.rolling_resistance * fz * vxw.signum();
-            let fxw_cmd = L::c(0.5) * a.drive_share * fdrive - roll_res;
+            let fxw_cmd = (L::c(0.5) * a.drive_share).madd(fdrive, -roll_res);
             let (fxw, fyw) = tire_forces(p, j, n_t, fz, alpha, phu, fxw_cmd);
-            let fx = fxw * cd - fyw * sd;
-            let fy = fxw * sd + fyw * cd;
+            let fx = fxw.madd(cd, -(fyw * sd));
+            let fy = fxw.madd(sd, fyw * cd);
             fx_sum = fx_sum + fx;
             q_y = q_y + fy;
-            mz = mz + a.x_m * fy - j * t * fx;
-            q_phu = q_phu + fy * lever_y;
+            mz = (-jt).madd(fx, a.x_m.madd(fy, mz));
+            q_phu = fy.madd(lever_y, q_phu);
 
             // Curb: lateral Lankarani–Nikravesh force on the wheel of the side facing the curb
             // (`on`, per lane; the updates below are the ones of the lanes that are on).
@@ -441,13 +445,13 @@ pub fn equations<L: lane::Lane, Q: RoadLookup<L>>(
             q_zu,
             g,
         );
-        let mu_i = a.unsprung_mass_kg - a.unsprung_mass_kg * eu * cu * beta_i;
-        let kap_i = a.unsprung_mass_kg * eu * (su * phud * phud - cu * alpha_i);
+        let mu_i = (-(a.unsprung_mass_kg * eu * cu)).madd(beta_i, a.unsprung_mass_kg);
+        let kap_i = a.unsprung_mass_kg * eu * (su * phud).madd(phud, -(cu * alpha_i));
         mu_sum = mu_sum + mu_i;
-        mux_sum = mux_sum + mu_i * a.x_m;
-        mux2_sum = mux2_sum + mu_i * a.x_m * a.x_m;
+        mux_sum = mu_i.madd(a.x_m, mux_sum);
+        mux2_sum = (mu_i * a.x_m).madd(a.x_m, mux2_sum);
         kap_sum = kap_sum + kap_i;
-        kapx_sum = kapx_sum + kap_i * a.x_m;
+        kapx_sum = kap_i.madd(a.x_m, kapx_sum);
         // Store partial results; finish once `a` is known.
         dy[zu(i)] = zud;
         dy[phiu(i)] = phud;
@@ -472,8 +476,8 @@ pub fn equations<L: lane::Lane, Q: RoadLookup<L>>(
         q_zs,
         g,
     );
-    mu_sum = mu_sum + ms - ms * es * cs * beta_s;
-    kap_sum = kap_sum + ms * es * (ss * phid * phid - cs * alpha_s);
+    mu_sum = (-(ms * es * cs)).madd(beta_s, mu_sum + ms);
+    kap_sum = (ms * es).madd((ss * phid).madd(phid, -(cs * alpha_s)), kap_sum);
 
     // Lateral and yaw about the reference point (x = 0 at the sprung CG):
     //   Σμ a + Σμx ṙ = Q_Y − Σκ,   Σμx a + (I' + Σμx²) ṙ = M_z − Σκx,
@@ -483,30 +487,30 @@ pub fn equations<L: lane::Lane, Q: RoadLookup<L>>(
     let a22 = p.yaw_inertia_own_kgm2 + mux2_sum;
     let b1 = q_y - kap_sum;
     let b2 = mz - kapx_sum;
-    let det = a11 * a22 - a12 * a12;
-    let acc = (b1 * a22 - a12 * b2) / det;
-    let yaw_acc = (a11 * b2 - a12 * b1) / det;
+    let det = a11.madd(a22, -(a12 * a12));
+    let acc = b1.madd(a22, -(a12 * b2)) / det;
+    let yaw_acc = a11.madd(b2, -(a12 * b1)) / det;
 
-    let phidd = alpha_s + beta_s * acc;
+    let phidd = beta_s.madd(acc, alpha_s);
     dy[PHI] = phid;
     dy[PHI_D] = phidd;
     dy[ZS] = zsd;
-    dy[ZS_D] = (rhs2_s + ms * es * ss * phidd) / ms;
+    dy[ZS_D] = (ms * es * ss).madd(phidd, rhs2_s) / ms;
     dy[TH] = thd;
     dy[TH_D] = q_th / p.sprung_pitch_inertia_kgm2;
     for i in 0..n {
         let a = &p.axles[i];
         let (sn, c) = sc_u[i];
-        let pdd = dy[phiu_d(i)] + mec_beta(a, c) * (acc + a.x_m * yaw_acc);
+        let pdd = mec_beta(a, c).madd(a.x_m.madd(yaw_acc, acc), dy[phiu_d(i)]);
         dy[phiu_d(i)] = pdd;
-        dy[zu_d(i)] =
-            (dy[zu_d(i)] + a.unsprung_mass_kg * a.unsprung_arm_m * sn * pdd) / a.unsprung_mass_kg;
+        dy[zu_d(i)] = (a.unsprung_mass_kg * a.unsprung_arm_m * sn).madd(pdd, dy[zu_d(i)])
+            / a.unsprung_mass_kg;
     }
     dy[X] = u;
     dy[Y] = v;
     dy[PSI] = r;
-    dy[U] = fx_sum / p.total_mass_kg + v * r;
-    dy[V] = acc - u * r;
+    dy[U] = v.madd(r, fx_sum / p.total_mass_kg);
+    dy[V] = (-u).madd(r, acc);
     dy[R] = yaw_acc;
     dy[PID_I] = pid_i;
     dy[PID_F] = pid_f;
@@ -521,7 +525,7 @@ pub fn equations<L: lane::Lane, Q: RoadLookup<L>>(
 #[inline(always)]
 fn mec_beta<L: lane::Lane>(a: &AxleParams<L>, c: L) -> L {
     let (m, e) = (a.unsprung_mass_kg, a.unsprung_arm_m);
-    m * e * c / (a.unsprung_roll_inertia_kgm2 + m * e * e * c * c)
+    m * e * c / (m * e * e * c).madd(c, a.unsprung_roll_inertia_kgm2)
 }
 
 /// Eliminates one body's (φ̈, z̈): returns (α, β, rhs2, D) with `φ̈ = α + β a` and
@@ -539,10 +543,10 @@ fn body_block<L: lane::Lane>(
     q_z: L,
     g: L,
 ) -> (L, L, L, L) {
-    let d = inertia + m * e * e * c * c;
-    let rhs2 = q_z - m * g + m * e * c * phid * phid;
-    let a_phi = q_phi + m * g * e * s;
-    ((a_phi + e * s * rhs2) / d, m * e * c / d, rhs2, d)
+    let d = (m * e * e * c).madd(c, inertia);
+    let rhs2 = (m * e * c * phid).madd(phid, (-m).madd(g, q_z));
+    let a_phi = (m * g * e).madd(s, q_phi);
+    ((e * s).madd(rhs2, a_phi) / d, m * e * c / d, rhs2, d)
 }
 
 /// Total mechanical energy of the phase-1 state, J, relative to static equilibrium on a flat road:

@@ -249,7 +249,7 @@ pub fn step<L: Lane, I: Inputs<L>>(
         if s < 3 {
             let c = if s < 2 { half * dt } else { dt };
             for i in contact_slots(n) {
-                w.yt[i] = st.y[i] + c * w.k[s][i];
+                w.yt[i] = c.madd(w.k[s][i], st.y[i]);
             }
         }
     }
@@ -259,7 +259,7 @@ pub fn step<L: Lane, I: Inputs<L>>(
     let mut finite = L::mask(true);
     let k = &w.k;
     for i in contact_slots(n) {
-        let v = st.y[i] + sixth * (k[0][i] + two * (k[1][i] + k[2][i]) + k[3][i]);
+        let v = sixth.madd(two.madd(k[1][i] + k[2][i], k[0][i]) + k[3][i], st.y[i]);
         finite = finite & v.is_finite();
         w.yt[i] = v;
     }

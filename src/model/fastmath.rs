@@ -66,10 +66,16 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
     const P2: f32 = 4.837_512_969_970_703e-4;
     const P3: f32 = 7.549_789_954_891_882e-8;
     let (n, ni) = round_i(x * std::f32::consts::FRAC_2_PI);
-    let r = ((x - n * P1) - n * P2) - n * P3;
+    let r = (-n).mul_add(P3, (-n).mul_add(P2, (-n).mul_add(P1, x)));
     let z = r * r;
-    let s = r + r * z * (-1.666_665_5e-1 + z * (8.332_161e-3 + z * -1.951_529_6e-4));
-    let c = 1.0 - 0.5 * z + z * z * (4.166_664_6e-2 + z * (-1.388_731_6e-3 + z * 2.443_315_7e-5));
+    let ps = z
+        .mul_add(-1.951_529_6e-4, 8.332_161e-3)
+        .mul_add(z, -1.666_665_5e-1);
+    let s = (r * z).mul_add(ps, r);
+    let pc = z
+        .mul_add(2.443_315_7e-5, -1.388_731_6e-3)
+        .mul_add(z, 4.166_664_6e-2);
+    let c = (z * z).mul_add(pc, (-0.5f32).mul_add(z, 1.0));
     let swap = ni & 1 != 0;
     let (sv, cv) = (sel(swap, c, s), sel(swap, s, c));
     let s_neg = ((ni as u32) & 2) << 30;
@@ -98,11 +104,11 @@ pub fn atan(x: f32) -> f32 {
         sel(mid, std::f32::consts::FRAC_PI_4, 0.0),
     );
     let z = xr * xr;
-    let y = y0
-        + ((((8.053_744_5e-2 * z - 1.387_768_6e-1) * z + 1.997_771_1e-1) * z - 3.333_295e-1)
-            * z
-            * xr
-            + xr);
+    let p = z
+        .mul_add(8.053_744_5e-2, -1.387_768_6e-1)
+        .mul_add(z, 1.997_771_1e-1)
+        .mul_add(z, -3.333_295e-1);
+    let y = y0 + (p * z).mul_add(xr, xr);
     f32::from_bits(y.to_bits() ^ sign)
 }
 
@@ -112,7 +118,7 @@ pub fn atan(x: f32) -> f32 {
 /// and it is NaN (the model's argument, a load ratio, stays below 10²). NaN gives NaN.
 #[inline(always)]
 pub fn sin_2atan(x: f32) -> f32 {
-    (x + x) / (1.0 + x * x)
+    (x + x) / x.mul_add(x, 1.0)
 }
 
 /// `atan2(y, x)`, the angle of `(x, y)` in (−π, π] (signed zeros as `std` for `y = x = 0`).
@@ -133,15 +139,14 @@ pub fn exp(x: f32) -> f32 {
     const LO: f32 = -87.336_55; // ln(f32::MIN_POSITIVE)
     let xc = sel(x > HI, HI, sel(x < LO, LO, x));
     let (n, ni) = round_i(xc * std::f32::consts::LOG2_E);
-    let r = (xc - n * 0.693_359_4) - n * -2.121_944_4e-4;
-    let p = (((((1.987_569_1e-4 * r + 1.398_2e-3) * r + 8.333_452e-3) * r + 4.166_579_6e-2) * r
-        + 1.666_666_5e-1)
-        * r
-        + 5.000_000_1e-1)
-        * r
-        * r
-        + r
-        + 1.0;
+    let r = n.mul_add(2.121_944_4e-4, (-n).mul_add(0.693_359_4, xc));
+    let q = r
+        .mul_add(1.987_569_1e-4, 1.398_2e-3)
+        .mul_add(r, 8.333_452e-3)
+        .mul_add(r, 4.166_579_6e-2)
+        .mul_add(r, 1.666_666_5e-1)
+        .mul_add(r, 5.000_000_1e-1);
+    let p = q.mul_add(r * r, r) + 1.0;
     // 2ⁿ as two normal factors 2^(n/2)·2^(n − n/2): n runs from −126 to 128 over the range, past
     // what one exponent field holds at either end.
     let n1 = ni >> 1;
@@ -162,23 +167,19 @@ pub fn ln(x: f32) -> f32 {
     let e = (e0 - small as i32) as f32;
     let m = sel(small, m0 + m0 - 1.0, m0 - 1.0);
     let z = m * m;
-    let mut y = ((((((((7.037_683_6e-2 * m - 1.151_461e-1) * m + 1.167_699_9e-1) * m
-        - 1.242_014_1e-1)
-        * m
-        + 1.424_932_3e-1)
-        * m
-        - 1.666_805_8e-1)
-        * m
-        + 2.000_071_4e-1)
-        * m
-        - 2.499_999_4e-1)
-        * m
-        + 3.333_333_1e-1)
-        * m
-        * z;
-    y = y + e * -2.121_944_4e-4;
-    y = y - 0.5 * z;
-    let r = (m + y) + e * 0.693_359_4;
+    let q = m
+        .mul_add(7.037_683_6e-2, -1.151_461e-1)
+        .mul_add(m, 1.167_699_9e-1)
+        .mul_add(m, -1.242_014_1e-1)
+        .mul_add(m, 1.424_932_3e-1)
+        .mul_add(m, -1.666_805_8e-1)
+        .mul_add(m, 2.000_071_4e-1)
+        .mul_add(m, -2.499_999_4e-1)
+        .mul_add(m, 3.333_333_1e-1);
+    let y = q * (m * z);
+    let y = e.mul_add(-2.121_944_4e-4, y);
+    let y = (-0.5f32).mul_add(z, y);
+    let r = e.mul_add(0.693_359_4, m + y);
     let r = sel(x == f32::INFINITY, f32::INFINITY, r);
     let r = sel(x == 0.0, f32::NEG_INFINITY, r);
     sel(x < 0.0 || x.is_nan(), f32::NAN, r)

@@ -15,8 +15,11 @@
 //! binary built for baseline x86-64 would only ever use two SSE halves. Plain lane loops, compiled
 //! once inside a `#[target_feature(enable = "avx2,fma")]` function and once without it
 //! (`backend::cpu_simd`), give AVX2 where the CPU has it and the same binary still runs on a CPU
-//! that has not. Neither version contracts `a·b + c` into an FMA (Rust never does on its own), so
-//! both give the same bits.
+//! that has not. Neither contracts `a·b + c` into an FMA on its own (Rust never does); the fused
+//! operations are the explicit [`Lane::madd`]s, which [`F32x8`] evaluates as `f32::mul_add` per
+//! lane: one `vfmadd…ps` in the AVX2 loop, a call of libm's correctly rounded `fmaf` per lane in the
+//! baseline loop — the same bits, so both loops still agree bit for bit (a scalar `madd` is the
+//! unfused `a·b + c`: the scalar paths keep the reference's arithmetic).
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
@@ -99,6 +102,13 @@ pub trait Lane:
     }
     fn exp(self) -> Self;
     fn powf(self, e: Self) -> Self;
+    /// `self·b + c`. For a scalar ([`Real`]) the plain multiply and add, two roundings (so a
+    /// scalar evaluation keeps the reference's arithmetic); for [`F32x8`] fused, one rounding per
+    /// lane (`f32::mul_add`). Written `c + a·b` or `c − a·b` in the reference, it is
+    /// `a.madd(b, c)` or `(−a).madd(b, c)`: IEEE addition commutes and `x − y` is `x + (−y)`, so
+    /// the scalar bits are the same. (Not named `mul_add`: on a concrete `f32`/`f64` the inherent
+    /// `mul_add`, which is fused, would be called instead.)
+    fn madd(self, b: Self, c: Self) -> Self;
 }
 
 /// Every scalar the model is evaluated in (`f64`, `f32`, and the bench's FLOP-counting type) is
@@ -207,6 +217,10 @@ impl<T: Real> Lane for T {
     #[inline(always)]
     fn powf(self, e: Self) -> Self {
         Float::powf(self, e)
+    }
+    #[inline(always)]
+    fn madd(self, b: Self, c: Self) -> Self {
+        self * b + c
     }
 }
 
@@ -452,6 +466,14 @@ impl Lane for F32x8 {
     #[inline(always)]
     fn powf(self, e: Self) -> Self {
         self.zip(e, fastmath::powf)
+    }
+    #[inline(always)]
+    fn madd(self, b: Self, c: Self) -> Self {
+        let mut r = [0.0; 8];
+        for i in 0..8 {
+            r[i] = self.0[i].mul_add(b.0[i], c.0[i]);
+        }
+        F32x8(r)
     }
 }
 

@@ -43,10 +43,9 @@ pub fn force_of_kind<L: lane::Lane>(
     } else {
         (L::one(), L::one())
     };
-    let limit = a.spring_rate_npm * x * (el - L::one());
     let c = L::select(xd.gt(L::zero()), a.damper_bump_nspm, a.damper_rebound_nspm);
-    let damp = c * xd * ed;
-    spring + limit + damp
+    // spring + limit + damp, `Lane::madd` (fused in lanes, the reference's `a·b + c` in a scalar).
+    (c * xd).madd(ed, (a.spring_rate_npm * x).madd(el - L::one(), spring))
 }
 
 #[inline(always)]
@@ -58,11 +57,12 @@ fn spring_force<L: lane::Lane>(
     gas_x0: L,
 ) -> L {
     if gas {
-        let vol =
-            (a.gas_volume_m3 - a.gas_area_m2 * (gas_x0 + x)).max(a.gas_volume_m3 * L::c(1e-3));
+        let vol = (-a.gas_area_m2)
+            .madd(gas_x0 + x, a.gas_volume_m3)
+            .max(a.gas_volume_m3 * L::c(1e-3));
         a.gas_p0_pa * a.gas_area_m2 * (a.gas_volume_m3 / vol).powf(a.gas_exponent)
     } else {
-        static_force + a.spring_rate_npm * x
+        a.spring_rate_npm.madd(x, static_force)
     }
 }
 

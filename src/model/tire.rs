@@ -355,9 +355,10 @@ impl<L: lane::Lane> Curve<L> {
     /// The curve without its vertical shift, at the already shifted slip `x`.
     #[inline(always)]
     fn shape(&self, x: L) -> L {
-        let e = (self.e0 * (L::one() - self.e1 * x.signum())).min(L::one());
+        // `Lane::madd`: fused in lanes, the reference's `a·b + c` in a scalar.
+        let e = (self.e0 * (-self.e1).madd(x.signum(), L::one())).min(L::one());
         let bx = self.b * x;
-        self.d * (self.c * (bx - e * (bx - bx.atan())).atan()).sin()
+        self.d * (self.c * (-e).madd(bx - bx.atan(), bx).atan()).sin()
     }
 }
 
@@ -425,17 +426,22 @@ fn lateral_curve<L: lane::Lane>(c: &TireCoeffs<L>, fz: L, gamma: L, mu_scale: L)
     let (_, dfz) = load(c, fz);
     let lmuy = c.lmuy * mu_scale;
     let cy = c.pcy1 * c.lcy;
-    let mu_y = (c.pdy1 + c.pdy2 * dfz) * (one - c.pdy3 * gamma * gamma) * lmuy;
+    // `Lane::madd`: fused in lanes, the reference's `a·b + c` in a scalar.
+    let mu_y = c.pdy2.madd(dfz, c.pdy1) * (-(c.pdy3 * gamma)).madd(gamma, one) * lmuy;
     let dy = mu_y * fz;
     let ky = cornering_stiffness_unclamped(c, fz, gamma);
     Curve {
         b: ky / nonzero(cy * dy),
         c: cy,
         d: dy,
-        e0: (c.pey1 + c.pey2 * dfz) * c.ley,
-        e1: c.pey3 + c.pey4 * gamma,
-        sh: (c.phy1 + c.phy2 * dfz) * c.lhy + c.phy3 * gamma,
-        sv: fz * ((c.pvy1 + c.pvy2 * dfz) * c.lvy + (c.pvy3 + c.pvy4 * dfz) * gamma) * lmuy,
+        e0: c.pey2.madd(dfz, c.pey1) * c.ley,
+        e1: c.pey4.madd(gamma, c.pey3),
+        sh: c.phy3.madd(gamma, c.phy2.madd(dfz, c.phy1) * c.lhy),
+        sv: fz
+            * c.pvy2
+                .madd(dfz, c.pvy1)
+                .madd(c.lvy, c.pvy4.madd(dfz, c.pvy3) * gamma)
+            * lmuy,
         k: ky,
     }
 }
@@ -480,7 +486,7 @@ fn cornering_stiffness_unclamped<L: lane::Lane>(c: &TireCoeffs<L>, fz: L, gamma:
     c.pky1
         * fz0
         * (fz / nonzero(c.pky2 * fz0)).sin_2atan()
-        * (L::one() - c.pky3 * gamma.abs())
+        * (-c.pky3).madd(gamma.abs(), L::one())
         * c.lky
 }
 
