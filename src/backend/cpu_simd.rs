@@ -9,8 +9,10 @@
 //!
 //! Runtime dispatch: the lane loop is compiled twice, inside a `#[target_feature(enable =
 //! "avx2,fma")]` function (used where `is_x86_feature_detected!` finds AVX2 and FMA) and for the
-//! build's baseline; both give the same bits (no FMA contraction), so results do not depend on
-//! the machine's SIMD width either.
+//! build's baseline; both give the same bits — the only fused operations are the explicit
+//! `Lane::madd`s, `vfmadd…ps` in the AVX2 loop and libm's correctly rounded `fmaf` per lane in the
+//! baseline one (no other contraction) — so results do not depend on the machine's SIMD width
+//! either.
 //!
 //! Determinism: a lane computes only from its own vehicle, and when a vehicle leaves depends only
 //! on its own state, so every run's outcome is the same whichever lane, chunk or thread it lands

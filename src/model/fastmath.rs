@@ -4,19 +4,22 @@
 //!
 //! Range reduction and polynomials are those of Moshier's Cephes single-precision library
 //! (`sinf`, `cosf`, `atanf`, `expf`, `logf`; S. L. Moshier, *Methods and Programs for
-//! Mathematical Functions*, 1989), written here without branches. Stated maximum errors, against
-//! `f64` `std` evaluated at the same `f32` input (tested in `tests/physics/fastmath.rs` over the ranges
-//! given, dense sweeps plus random samples):
+//! Mathematical Functions*, 1989), written here without branches, every polynomial step and
+//! range-reduction step a fused multiply-add (`f32::mul_add`, one rounding: `vfmadd…ps` in the
+//! lanes' AVX2 loop, libm's correctly rounded `fmaf` elsewhere, the same bits). Stated maximum
+//! errors, against `f64` `std` evaluated at the same `f32` input (tested in
+//! `tests/physics/fastmath.rs` over the ranges given, dense sweeps plus random samples; the
+//! measured maximum in brackets):
 //!
 //! | function | range | max error |
 //! | --- | --- | --- |
-//! | [`sin_cos`] | \|x\| ≤ 10⁴ | 1.5·10⁻⁷ absolute |
-//! | [`atan`] | every finite x | 2·10⁻⁷ absolute, 3·10⁻⁷ relative |
-//! | [`atan2`] | finite (y, x), not both 0 | 4·10⁻⁷ absolute |
-//! | [`exp`] | −87 ≤ x ≤ 88 | 3·10⁻⁷ relative |
-//! | [`ln`] | 10⁻³⁰ ≤ x ≤ 10³⁰ | 1.5·10⁻⁷·max(1, \|ln x\|) absolute, 3·10⁻⁷ relative for \|ln x\| ≥ 0.1 |
-//! | [`powf`] | 10⁻³ ≤ x ≤ 10³, 0 ≤ y ≤ 4 | 5·10⁻⁶ relative (\|y ln x\| ≤ 28 amplifies `ln`'s error) |
-//! | [`sin_2atan`] (`sin(2·atan x)` as `2x/(1 + x²)`) | \|x\| ≤ 1.8·10¹⁹ | 4·10⁻⁷ relative |
+//! | [`sin_cos`] | \|x\| ≤ 10⁴ | 1·10⁻⁷ absolute (9.1·10⁻⁸) |
+//! | [`atan`] | every finite x | 1.5·10⁻⁷ absolute (1.4·10⁻⁷), 2.2·10⁻⁷ relative (2.0·10⁻⁷) |
+//! | [`atan2`] | finite (y, x), not both 0 | 3·10⁻⁷ absolute (2.7·10⁻⁷) |
+//! | [`exp`] | −87 ≤ x ≤ 88 | 1·10⁻⁷ relative (8.1·10⁻⁸) |
+//! | [`ln`] | 10⁻³⁰ ≤ x ≤ 10³⁰ | 1·10⁻⁷·max(1, \|ln x\|) absolute (7.5·10⁻⁸), 1·10⁻⁷ relative for \|ln x\| ≥ 0.1 (7.5·10⁻⁸) |
+//! | [`powf`] | 10⁻³ ≤ x ≤ 10³, 0 ≤ y ≤ 4 | 2.5·10⁻⁶ relative (2.0·10⁻⁶; \|y ln x\| ≤ 28 amplifies `ln`'s error) |
+//! | [`sin_2atan`] (`sin(2·atan x)` as `2x/(1 + x²)`) | \|x\| ≤ 1.8·10¹⁹ | 1.5·10⁻⁷ relative (1.2·10⁻⁷) |
 //!
 //! (`f32`'s own rounding is 6·10⁻⁸ relative.) Outside the ranges: `sin_cos` loses accuracy as
 //! \|x\| grows (the three-part π/2 reduction), `exp` saturates to 0 below −87.3 and to ∞ above
@@ -112,8 +115,8 @@ pub fn atan(x: f32) -> f32 {
     f32::from_bits(y.to_bits() ^ sign)
 }
 
-/// `sin(2·atan x)` by the identity `2x / (1 + x²)`: three roundings, at most 4·10⁻⁷
-/// relative (tested in `tests/physics/fastmath.rs`); for 1.8·10¹⁹ < |x| ≤ 1.7·10³⁸ `x²` overflows and
+/// `sin(2·atan x)` by the identity `2x / (1 + x²)`: three roundings (`1 + x²` fused), at most
+/// 1.5·10⁻⁷ relative (tested in `tests/physics/fastmath.rs`); for 1.8·10¹⁹ < |x| ≤ 1.7·10³⁸ `x²` overflows and
 /// the result is ±0 (the true value is below 1.1·10⁻¹⁹ there), above that `2x` overflows too
 /// and it is NaN (the model's argument, a load ratio, stays below 10²). NaN gives NaN.
 #[inline(always)]

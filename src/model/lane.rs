@@ -93,7 +93,7 @@ pub trait Lane:
     fn atan(self) -> Self;
     fn atan2(self, x: Self) -> Self;
     /// `sin(2·atan x)`: for a scalar exactly that (the reference's two calls); [`F32x8`]
-    /// evaluates the identity `2x / (1 + x²)` instead (no polynomial: a few roundings, ≤ 4·10⁻⁷
+    /// evaluates the identity `2x / (1 + x²)` instead (no polynomial: a few roundings, ≤ 1.5·10⁻⁷
     /// relative for |x| ≤ 1.8·10¹⁹, ±0 beyond, where the true value is below 1.1·10⁻¹⁹, up to
     /// 1.7·10³⁸; `fastmath::sin_2atan`).
     #[inline(always)]

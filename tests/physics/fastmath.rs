@@ -61,7 +61,7 @@ fn worst(xs: &[f32], f: impl Fn(f32) -> f32, g: impl Fn(f64) -> f64, rel: bool) 
 
 #[test]
 fn sin_cos_within_stated_error() {
-    for (range, bound) in [(100.0, 1.5e-7), (1e4, 1.5e-7)] {
+    for (range, bound) in [(100.0, 1e-7), (1e4, 1e-7)] {
         let xs = linear(-range, range, 1);
         let (es, xs_) = worst(&xs, |x| fastmath::sin_cos(x).0, f64::sin, false);
         let (ec, xc_) = worst(&xs, |x| fastmath::sin_cos(x).1, f64::cos, false);
@@ -83,7 +83,7 @@ fn atan_within_stated_error() {
     let xs_rel: Vec<f32> = xs.iter().copied().filter(|x| *x != 0.0).collect();
     let (er, xr) = worst(&xs_rel, fastmath::atan, f64::atan, true);
     eprintln!("atan: abs {ea:.3e} at {xa}, rel {er:.3e} at {xr}");
-    assert!(ea <= 2e-7 && er <= 3e-7, "atan abs {ea:e} rel {er:e}");
+    assert!(ea <= 1.5e-7 && er <= 2.2e-7, "atan abs {ea:e} rel {er:e}");
     assert_eq!(fastmath::atan(f32::INFINITY), std::f32::consts::FRAC_PI_2);
     assert!(fastmath::atan(f32::NAN).is_nan());
 }
@@ -112,7 +112,7 @@ fn atan2_within_stated_error() {
         w = w.max(e);
     }
     eprintln!("atan2: abs {w:.3e}");
-    assert!(w <= 4e-7, "atan2 abs {w:e}");
+    assert!(w <= 3e-7, "atan2 abs {w:e}");
     for (y, x) in [(0.0f32, 0.0f32), (-0.0, 0.0), (0.0, -0.0), (-0.0, -0.0)] {
         assert_eq!(
             fastmath::atan2(y, x).to_bits(),
@@ -127,7 +127,7 @@ fn exp_within_stated_error() {
     let xs = linear(-87.0, 88.0, 5);
     let (e, x) = worst(&xs, fastmath::exp, f64::exp, true);
     eprintln!("exp: rel {e:.3e} at {x}");
-    assert!(e <= 3e-7, "exp rel {e:e}");
+    assert!(e <= 1e-7, "exp rel {e:e}");
     assert_eq!(
         fastmath::exp(0.0),
         1.0,
@@ -161,7 +161,7 @@ fn ln_and_powf_within_stated_error() {
         .collect();
     let (er, xr) = worst(&far, fastmath::ln, f64::ln, true);
     eprintln!("ln: abs {ea:.3e} at {xa}, rel {er:.3e} at {xr}");
-    assert!(ea <= 1.5e-7 && er <= 3e-7, "ln abs {ea:e} rel {er:e}");
+    assert!(ea <= 1e-7 && er <= 1e-7, "ln abs {ea:e} rel {er:e}");
     let mut w: f64 = 0.0;
     let u: Vec<f64> = uniforms(7).take(400_000).collect();
     for pair in u.chunks(2) {
@@ -173,7 +173,7 @@ fn ln_and_powf_within_stated_error() {
         w = w.max(e);
     }
     eprintln!("powf: rel {w:.3e}");
-    assert!(w <= 5e-6, "powf rel {w:e}");
+    assert!(w <= 2.5e-6, "powf rel {w:e}");
     assert_eq!(fastmath::powf(3.0, 0.0), 1.0);
     assert_eq!(fastmath::powf(1.0, 1.3), 1.0);
 }
@@ -194,7 +194,7 @@ fn sin_2atan_within_stated_error() {
     }
     let (e, at) = worst(&xs, fastmath::sin_2atan, exact, true);
     eprintln!("sin(2 atan x), |x| ≤ 1.8e19: {e:.3e} relative at {at}");
-    assert!(e <= 4e-7, "sin_2atan: {e:e} at {at}");
+    assert!(e <= 1.5e-7, "sin_2atan: {e:e} at {at}");
     assert_eq!(fastmath::sin_2atan(0.0), 0.0);
     // Beyond 1.8e19, x² overflows: ±0 where the true value is below 1.1e-19, up to 1.7e38,
     // where 2x overflows too (NaN, as stated).
