@@ -145,6 +145,9 @@ fn contact_derivs(y: Dyn, delta1: f32, curb_v0: f32, aux: ptr<function, Aux>) ->
     let n = axle_count();
     let curb_side = signum(P.curb_y_m);
     var curb_depth = 0.0;
+    // The axle and side loops are written out by shader.rs (`unroll_loops`) in the pipelines of
+    // up to UNROLL_AXLES axles: every index of `P.axles`, `y`, `dy` and `fz` a constant.
+    // @unroll(AXLES)
     for (var i = 0u; i < n; i++) {
         let a = P.axles[i];
         let z_u = y[s_zu(i)];
@@ -166,6 +169,7 @@ fn contact_derivs(y: Dyn, delta1: f32, curb_v0: f32, aux: ptr<function, Aux>) ->
         }
         let sd = sin(steer);
         let cd = cos(steer);
+        // @unroll(2)
         for (var side = 0u; side < 2u; side++) {
             let left = side == 0u;
             let j = select(-1.0, 1.0, left);
@@ -314,6 +318,7 @@ fn contact_derivs(y: Dyn, delta1: f32, curb_v0: f32, aux: ptr<function, Aux>) ->
     dy[S_ZS_D] = (rhs2_s + ms * es * ss * phidd) / ms;
     dy[S_TH] = thd;
     dy[S_TH_D] = q_th / P.sprung_pitch_inertia_kgm2;
+    // @unroll(AXLES)
     for (var i = 0u; i < n; i++) {
         let a = P.axles[i];
         let phu = y[s_phiu(i)];

@@ -320,7 +320,7 @@ fn the_private_memory_count_is_the_struct_sizes() {
 fn the_kernel_reading_parameters_in_place_validates_and_keeps_no_parameter_copy() {
     use rollsweep::backend::gpu::private_mem::count;
     use rollsweep::backend::gpu::shader::{shader_source_with, ParamsIn};
-    let src = shader_source_with(ParamsIn::Storage);
+    let src = shader_source_with(ParamsIn::Storage, false);
     let m = parse(&src, "params in storage");
     validate(&m, &src, "params in storage");
     let pm = count(&src).unwrap();
@@ -349,4 +349,94 @@ fn the_kernel_reading_parameters_in_place_validates_and_keeps_no_parameter_copy(
     );
     // No `P.` is left: every parameter read goes to the binding.
     assert!(!src.contains(" P.") && !src.contains("(P."));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Unrolled loops
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn a_marked_loop_is_written_out_as_guarded_copies_in_order() {
+    use rollsweep::backend::gpu::shader::{unroll_loops, UNROLL_AXLES};
+    let src = "fn f() {\n    // @unroll(2)\n    for (var i = 0u; i < n; i++) {\n        \
+               // {not a brace}\n        // @unroll(2)\n        for (var s = 0u; s < 2u; s++) {\n            \
+               x[2u * i + s] = 1.0;\n        }\n    }\n}\n";
+    let expected = "fn f() {\n    // unrolled (2 copies): for (var i = 0u; i < n; i++) {\n    \
+                    if 0u < n {\n        let i = 0u;\n        // {not a brace}\n        \
+                    // unrolled (2 copies): for (var s = 0u; s < 2u; s++) {\n        \
+                    if 0u < 2u {\n            let s = 0u;\n            x[2u * i + s] = 1.0;\n        }\n        \
+                    if 1u < 2u {\n            let s = 1u;\n            x[2u * i + s] = 1.0;\n        }\n    }\n    \
+                    if 1u < n {\n        let i = 1u;\n        // {not a brace}\n        \
+                    // unrolled (2 copies): for (var s = 0u; s < 2u; s++) {\n        \
+                    if 0u < 2u {\n            let s = 0u;\n            x[2u * i + s] = 1.0;\n        }\n        \
+                    if 1u < 2u {\n            let s = 1u;\n            x[2u * i + s] = 1.0;\n        }\n    }\n}\n";
+    assert_eq!(unroll_loops(src, true).unwrap(), expected);
+    // Text without markers is kept as it is.
+    let plain = "fn g() {\n    for (var i = 0u; i < n; i++) {\n        x[i] = 0.0;\n    }\n}\n";
+    assert_eq!(unroll_loops(plain, true).unwrap(), plain);
+    // An axle loop: `UNROLL_AXLES` copies for the pipelines of that many axles at most, the
+    // loop itself (inner markers dropped, inner loops kept) for the others.
+    let axles = "// @unroll(AXLES)\nfor (var i = 0u; i < n; i++) {\n    // @unroll(2)\n    \
+                 for (var s = 0u; s < 2u; s++) {\n        x[2u * i + s] = 0.0;\n    }\n}\n";
+    let out = unroll_loops(axles, true).unwrap();
+    let (copies, kept) = out.split_once("} else {\n").unwrap();
+    assert!(copies.contains("if AXLES != 0u && AXLES <= UNROLL_AXLES {\n"));
+    for c in 0..UNROLL_AXLES {
+        assert!(copies.contains(&format!("    if {c}u < n {{\n        let i = {c}u;\n")));
+    }
+    assert_eq!(
+        copies.matches("let s = ").count(),
+        2 * UNROLL_AXLES as usize
+    );
+    assert_eq!(
+        kept,
+        "for (var i = 0u; i < n; i++) {\n    for (var s = 0u; s < 2u; s++) {\n        \
+         x[2u * i + s] = 0.0;\n    }\n}\n}\n"
+    );
+    let breaks = "// @unroll(2)\nfor (var i = 0u; i < n; i++) {\n    if x[i] > 0.0 {\n        break;\n    }\n}\n";
+    assert_eq!(unroll_loops(breaks, true).unwrap_err().line, 2);
+    assert!(unroll_loops("// @unroll(2)\nlet x = 0u;\n", true).is_err());
+    // Not expanded (the default kernel): the loops as written, only the markers dropped.
+    let kept = src
+        .replace("        // @unroll(2)\n", "")
+        .replace("    // @unroll(2)\n", "");
+    assert_eq!(unroll_loops(src, false).unwrap(), kept);
+    assert_eq!(unroll_loops(breaks, false).unwrap_err().line, 2);
+}
+
+#[test]
+fn the_unrolled_kernel_validates_and_writes_out_the_contact_derivatives_axle_loops() {
+    use rollsweep::backend::gpu::shader::{shader_source_unrolled, UNROLL_AXLES};
+    // The default kernel keeps its loops.
+    let default = shader_source();
+    assert!(!default.contains("@unroll(") && !default.contains("// unrolled"));
+    let src = shader_source_unrolled();
+    assert!(!src.contains("@unroll("), "a marker left in the module");
+    let m = parse(&src, "the unrolled kernel");
+    validate(&m, &src, "the unrolled kernel");
+    assert!(src.contains(&format!("const UNROLL_AXLES: u32 = {UNROLL_AXLES}u;")));
+    // Two axle loops, each written out for the pipelines of up to UNROLL_AXLES axles and kept as
+    // a loop for the others; the side loop of the first written out in each of its copies.
+    let (_, contact) = src
+        .split_once("fn contact_derivs(")
+        .expect("contact_derivs in the module");
+    let (contact, _) = contact.split_once("\n}\n").expect("its end");
+    assert_eq!(
+        contact
+            .matches("if AXLES != 0u && AXLES <= UNROLL_AXLES {")
+            .count(),
+        2
+    );
+    assert_eq!(
+        contact.matches("// unrolled (2 copies)").count(),
+        UNROLL_AXLES as usize
+    );
+    let loops = contact
+        .lines()
+        .filter(|l| l.trim().starts_with("for (var"))
+        .count();
+    assert_eq!(
+        loops, 3,
+        "the two axle loops and the side loop, kept for many axles"
+    );
 }

@@ -77,6 +77,7 @@ pub fn constants_header() -> String {
     ));
     let mut u = |name: &str, v: usize| s.push_str(&format!("const {name}: u32 = {v}u;\n"));
     u("MAX_AXLES", MAX_AXLES);
+    u("UNROLL_AXLES", UNROLL_AXLES as usize);
     u("MAX_TABLE", MAX_TABLE);
     u("N_BODY_POINTS", N_BODY_POINTS);
     u("FIRST_ROOF_POINT", FIRST_ROOF_POINT);
@@ -235,12 +236,193 @@ pub fn dyn_ops() -> String {
     s
 }
 
-/// The parts of the module in order: the generated header, the files of [`SHADER_FILES`], and the
-/// generated slot operations right after `state.wgsl` (which defines `Dyn`).
+/// The largest axle count whose pipelines get the marked axle loops written out
+/// ([`unroll_loops`]); pipelines of more axles (and the generic one, `AXLES = 0`) keep the loops.
+/// Measured on lavapipe (README *Kernel shape on lavapipe*): 2 axles run 1.5–2.2× faster
+/// written out, while 8 written-out axles took 540–680 s to build (the loop kernel 26–100 s) on
+/// the loaded 2-core machine and ran no faster. 3 and 4 axles were not measured.
+pub const UNROLL_AXLES: u32 = 4;
+
+/// The marker of a loop that [`unroll_loops`] writes out: a comment line `// @unroll(N)` right
+/// above a `for (var i = 0u; i < BOUND; i++) {`, `N` a literal count or `AXLES` (an axle loop).
+pub const UNROLL_MARKER: &str = "// @unroll(";
+
+/// Why [`unroll_loops`] cannot expand a marked loop.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("line {line}: {reason}")]
+pub struct UnrollError {
+    pub line: usize,
+    pub reason: String,
+}
+
+/// Writes out the loops of `text` marked `// @unroll(N)`: a literal `N` as `N` copies of the
+/// body, copy `k` as `if ku < BOUND { let i = ku; BODY }` — the same statements for the same
+/// indices in the same order (so the same arithmetic), but every index a constant. `AXLES` (an
+/// axle loop, `BOUND` the axle count) as
+/// `if AXLES != 0u && AXLES <= UNROLL_AXLES { UNROLL_AXLES copies } else { the loop }`: the
+/// pipeline's `AXLES` override makes the condition and every guard a constant, so the driver
+/// keeps one branch and, of the copies, those below the axle count.
+///
+/// Why: a SIMD software driver (lavapipe) does not unroll a loop whose body is large, so there
+/// `P.axles[i]`, `y[s_zu(i)]` or `fz[2u * i + side]` with a loop index is a gather (or a chain of
+/// selects over every element) per lane and `let a = P.axles[i]` copies the whole struct; with a
+/// constant index it splits arrays and structs into registers and loads only the fields used.
+/// Written out for many axles the kernel grows past what it compiles in reasonable time (see
+/// [`UNROLL_AXLES`]), so those pipelines keep the loop, its inner marked loops as written.
+/// Marked loops nest (the inner one is expanded in every copy); a marked body may not `break` or
+/// `continue` (it has no loop to leave).
+///
+/// With `expand` false every marked loop is kept as written (only the marker lines dropped): the
+/// default kernel, the same module as before the markers.
+pub fn unroll_loops(text: &str, expand: bool) -> Result<String, UnrollError> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = String::with_capacity(text.len());
+    unroll_lines(&lines, 0, expand, &mut out)?;
+    Ok(out)
+}
+
+/// [`unroll_loops`] over `lines`, the first of which is line `first` (0-based) of the file; with
+/// `expand` false the marked loops are kept (only their markers dropped).
+fn unroll_lines(
+    lines: &[&str],
+    first: usize,
+    expand: bool,
+    out: &mut String,
+) -> Result<(), UnrollError> {
+    let mut k = 0;
+    while k < lines.len() {
+        let line = lines[k];
+        let Some(count) = line.trim().strip_prefix(UNROLL_MARKER) else {
+            out.push_str(line);
+            out.push('\n');
+            k += 1;
+            continue;
+        };
+        let err = |at: usize, reason: String| UnrollError {
+            line: first + at + 1,
+            reason,
+        };
+        let per_axle = match count.strip_suffix(')') {
+            Some("AXLES") => None,
+            Some(n) => Some(
+                n.parse::<u32>()
+                    .map_err(|_| err(k, format!("`{}`: not a count", line.trim())))?,
+            ),
+            None => return Err(err(k, format!("`{}`: no `)`", line.trim()))),
+        };
+        let header = lines
+            .get(k + 1)
+            .ok_or_else(|| err(k, "a marker without a loop".into()))?;
+        let (var, bound) = parse_for_header(header).ok_or_else(|| {
+            err(
+                k + 1,
+                format!("not a marked `for` loop: `{}`", header.trim()),
+            )
+        })?;
+        let end = closing_line(lines, k + 1)
+            .ok_or_else(|| err(k + 1, "the loop's `}` is not found".into()))?;
+        let body = &lines[k + 2..end];
+        if body.iter().any(|l| {
+            let code = strip_comment(l);
+            code.contains("break") || code.contains("continue")
+        }) {
+            return Err(err(
+                k + 1,
+                "a marked loop's body breaks or continues".into(),
+            ));
+        }
+        let indent: String = header.chars().take_while(|c| c.is_whitespace()).collect();
+        let copies = |n: u32, indent: &str, out: &mut String| -> Result<(), UnrollError> {
+            for c in 0..n {
+                out.push_str(&format!("{indent}if {c}u < {bound} {{\n"));
+                out.push_str(&format!("{indent}    let {var} = {c}u;\n"));
+                unroll_lines(body, first + k + 2, true, out)?;
+                out.push_str(&format!("{indent}}}\n"));
+            }
+            Ok(())
+        };
+        let as_loop = |out: &mut String| -> Result<(), UnrollError> {
+            out.push_str(header);
+            out.push('\n');
+            unroll_lines(body, first + k + 2, false, out)?;
+            out.push_str(lines[end]);
+            out.push('\n');
+            Ok(())
+        };
+        match per_axle {
+            _ if !expand => as_loop(out)?,
+            Some(n) => {
+                out.push_str(&format!(
+                    "{indent}// unrolled ({n} copies): {}\n",
+                    header.trim()
+                ));
+                copies(n, &indent, out)?;
+            }
+            None => {
+                out.push_str(&format!(
+                    "{indent}// unrolled per axle up to UNROLL_AXLES: {}\n",
+                    header.trim()
+                ));
+                out.push_str(&format!(
+                    "{indent}if AXLES != 0u && AXLES <= UNROLL_AXLES {{\n"
+                ));
+                copies(UNROLL_AXLES, &format!("{indent}    "), out)?;
+                out.push_str(&format!("{indent}}} else {{\n"));
+                as_loop(out)?;
+                out.push_str(&format!("{indent}}}\n"));
+            }
+        }
+        k = end + 1;
+    }
+    Ok(())
+}
+
+/// `(i, BOUND)` of a line `for (var i = 0u; i < BOUND; i++) {`.
+fn parse_for_header(line: &str) -> Option<(&str, &str)> {
+    let rest = line.trim().strip_prefix("for (var ")?;
+    let (var, rest) = rest.split_once(" = 0u; ")?;
+    let rest = rest.strip_prefix(var)?.strip_prefix(" < ")?;
+    let (bound, rest) = rest.split_once("; ")?;
+    (rest == format!("{var}++) {{")).then_some((var, bound))
+}
+
+/// The line of `lines` that closes the block opened on line `open` (braces in comments ignored).
+fn closing_line(lines: &[&str], open: usize) -> Option<usize> {
+    let mut depth = 0i64;
+    for (j, line) in lines.iter().enumerate().skip(open) {
+        for ch in strip_comment(line).chars() {
+            match ch {
+                '{' => depth += 1,
+                '}' => depth -= 1,
+                _ => {}
+            }
+        }
+        if depth == 0 {
+            return Some(j);
+        }
+    }
+    None
+}
+
+/// `line` without its `//` comment.
+fn strip_comment(line: &str) -> &str {
+    line.split_once("//").map_or(line, |(code, _)| code)
+}
+
+/// The parts of the default module in order: the generated header, the files of
+/// [`SHADER_FILES`] (their marked loops kept, [`unroll_loops`]), and the generated slot
+/// operations right after `state.wgsl` (which defines `Dyn`).
 pub fn shader_parts() -> Vec<(String, String)> {
+    shader_parts_with(false)
+}
+
+/// [`shader_parts`], with `unroll` the marked loops written out ([`unroll_loops`]).
+pub fn shader_parts_with(unroll: bool) -> Vec<(String, String)> {
     let mut parts = vec![("header (generated)".to_string(), constants_header())];
     for (name, text) in SHADER_FILES {
-        parts.push((format!("shaders/{name}"), text.to_string()));
+        let text = unroll_loops(text, unroll)
+            .unwrap_or_else(|e| panic!("shaders/{name}: a marked loop cannot be unrolled: {e}"));
+        parts.push((format!("shaders/{name}"), text));
         if *name == "state.wgsl" {
             parts.push(("RK4 slot operations (generated)".to_string(), dyn_ops()));
         }
@@ -250,17 +432,26 @@ pub fn shader_parts() -> Vec<(String, String)> {
 
 /// The first `n` parts of [`shader_parts`], concatenated.
 pub fn shader_source_prefix(n: usize) -> String {
+    concat_parts(&shader_parts(), n)
+}
+
+fn concat_parts(parts: &[(String, String)], n: usize) -> String {
     let mut s = String::new();
-    for (name, text) in shader_parts().iter().take(n) {
+    for (name, text) in parts.iter().take(n) {
         s.push_str(&format!("\n// ======== {name} ========\n"));
         s.push_str(text);
     }
     s
 }
 
-/// The whole module the GPU backend compiles.
+/// The whole default module.
 pub fn shader_source() -> String {
     shader_source_prefix(usize::MAX)
+}
+
+/// The whole module with the marked loops written out ([`unroll_loops`]).
+pub fn shader_source_unrolled() -> String {
+    concat_parts(&shader_parts_with(true), usize::MAX)
 }
 
 /// Where the kernel reads a vehicle's parameters from.
@@ -324,11 +515,17 @@ pub fn params_in_storage(source: &str) -> Result<String, RewriteError> {
     Ok(out)
 }
 
-/// The whole module with the parameters read from `params_in`.
-pub fn shader_source_with(params_in: ParamsIn) -> String {
+/// The whole module with the parameters read from `params_in`, with `unroll` the marked loops
+/// written out.
+pub fn shader_source_with(params_in: ParamsIn, unroll: bool) -> String {
+    let source = if unroll {
+        shader_source_unrolled()
+    } else {
+        shader_source()
+    };
     match params_in {
-        ParamsIn::Private => shader_source(),
-        ParamsIn::Storage => params_in_storage(&shader_source())
+        ParamsIn::Private => source,
+        ParamsIn::Storage => params_in_storage(&source)
             .expect("the module has the private parameter copy the rewrite expects"),
     }
 }
