@@ -267,9 +267,9 @@ impl Gpu {
     /// `workgroup_size` invocations, built once and cached.
     ///
     /// Specializing on the axle count (WGSL `override AXLES`) makes every per-axle loop a
-    /// constant-count loop; lavapipe unrolls only the small ones (a large body keeps its loop and
-    /// its per-lane gathers, see `shader::unroll_loops`). The arithmetic is the same, so the
-    /// results are the same bits as the generic kernel's.
+    /// constant-count loop; lavapipe still does not unroll the contact derivatives' large axle
+    /// loop (written out it runs faster, see `shader::unroll_loops`). The arithmetic is the same,
+    /// so the results are the same bits as the generic kernel's.
     ///
     /// `tracing` builds the kernel that can write a trace (the `TRACING` override); without it
     /// the trace code is compiled out (see `shaders/integrate.wgsl`), the same arithmetic.

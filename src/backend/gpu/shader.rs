@@ -265,10 +265,11 @@ pub struct UnrollError {
 /// pipeline's `AXLES` override makes the condition and every guard a constant, so the driver
 /// keeps one branch and, of the copies, those below the axle count.
 ///
-/// Why: a SIMD software driver (lavapipe) does not unroll a loop whose body is large, so there
-/// `P.axles[i]`, `y[s_zu(i)]` or `fz[2u * i + side]` with a loop index is a gather (or a chain of
-/// selects over every element) per lane and `let a = P.axles[i]` copies the whole struct; with a
-/// constant index it splits arrays and structs into registers and loads only the fields used.
+/// Why: lavapipe does not unroll the contact derivatives' axle loop (a large body), so there
+/// `P.axles[i]`, `y[s_zu(i)]` or `fz[2u * i + side]` with the loop index is presumably a per-lane
+/// gather and `let a = P.axles[i]` a copy of the whole struct, where a constant index lets the
+/// driver keep arrays and structs in registers and load only the fields used (the hypothesis
+/// tested; written out, the 2-axle kernel ran 1.6–2.2× faster).
 /// Written out for many axles the kernel grows past what it compiles in reasonable time (see
 /// [`UNROLL_AXLES`]), so those pipelines keep the loop, its inner marked loops as written.
 /// Marked loops nest (the inner one is expanded in every copy); a marked body may not `break` or
