@@ -239,7 +239,7 @@ pub fn dyn_ops() -> String {
 /// The largest axle count whose pipelines get the marked axle loops written out
 /// ([`unroll_loops`]) when that is asked for (`ROLLSWEEP_GPU_UNROLL=axles`: the backend builds
 /// them from a second module); pipelines of more axles (and the generic one, `AXLES = 0`) keep the
-/// loops. Measured on lavapipe (README *Kernel shape on lavapipe*): 2 axles ran 1.6–2.2× faster
+/// loops. Measured on lavapipe (docs/performance.md): 2 axles ran 1.6–2.2× faster
 /// written out; 8 written-out axles took 540–680 s to build uncached on the loaded 2-core machine
 /// and ran no faster. 3 and 4 axles were not measured. Not the default: on lavapipe the
 /// written-out kernel does not reproduce the loop kernel's last f32 digits in every scenario.
