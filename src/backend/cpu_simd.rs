@@ -38,13 +38,32 @@ pub const LANES: usize = 8;
 /// Most vehicles one rayon task integrates through its eight lanes.
 const CHUNK: usize = 64;
 
-/// Vehicles per rayon task for a group of `n` runs of one shape on `threads` threads: at most
-/// [`CHUNK`], and small enough that every thread gets work (at least two tasks per thread where
-/// the group allows), in whole lane groups of [`LANES`]. A group of 33 runs (the heavy-duty
-/// study's chunk at 0.5 ms) was one task, so one thread, before.
-fn task_size(n: usize, threads: usize) -> usize {
-    let per = n.div_ceil(2 * threads.max(1));
-    per.next_multiple_of(LANES).clamp(LANES, CHUNK)
+/// The rayon tasks of a group of `n` runs of one shape on `threads` threads, as lengths in job
+/// order: whole lane groups of [`LANES`] (the last one may be partial), at most [`CHUNK`]
+/// vehicles each, a multiple of `threads` tasks where the group has that many lane groups
+/// (at least two per thread), and the lane groups spread evenly over them — so the threads
+/// finish a call together. Tasks of at most `CHUNK` rounded up to lane groups had left one
+/// thread idle for a task's length at the end of every sweep chunk: the heavy-duty study's
+/// chunk of 133 runs at 2 ms went as 40 + 40 + 40 + 13 runs, one thread 80 and the other 53.
+fn task_lengths(n: usize, threads: usize) -> Vec<usize> {
+    let groups = n.div_ceil(LANES);
+    let threads = threads.max(1);
+    let by_size = groups.div_ceil(CHUNK / LANES);
+    let tasks = by_size
+        .max(2 * threads)
+        .next_multiple_of(threads)
+        .min(groups)
+        .max(1);
+    let mut start = 0;
+    (0..tasks)
+        .map(|t| {
+            // Lane groups of task t: the first `groups % tasks` tasks get one more.
+            let g = groups / tasks + usize::from(t < groups % tasks);
+            let len = (g * LANES).min(n - start);
+            start += len;
+            len
+        })
+        .collect()
 }
 
 /// What the lanes did, summed over the calls that were given it (relaxed atomics, added once
@@ -594,8 +613,14 @@ impl CpuSimd {
         let tasks: Vec<(Option<Shape>, &[usize])> = groups
             .iter()
             .flat_map(|(sh, jobs)| {
-                jobs.chunks(task_size(jobs.len(), threads))
-                    .map(move |c| (*sh, c))
+                let mut rest: &[usize] = jobs;
+                task_lengths(jobs.len(), threads)
+                    .into_iter()
+                    .map(move |len| {
+                        let (task, tail) = rest.split_at(len);
+                        rest = tail;
+                        (*sh, task)
+                    })
             })
             .collect();
         stats
@@ -680,11 +705,14 @@ impl Backend for CpuSimd {
         Ok(self.outcomes(batch))
     }
 
-    /// The CPU's hint with at least [`CHUNK`] runs per thread in a chunk: a sweep's chunk is
-    /// one backend call, and a chunk of long runs (the heavy-duty study's 60 000 steps give 33
-    /// runs by work) left a thread idle and most lanes of the last group empty.
+    /// The CPU's hint with at least four tasks of [`CHUNK`] runs per thread in a chunk: a
+    /// sweep's chunk is one backend call, ended by the slowest thread, and then formatted and
+    /// journaled on one. A chunk of long runs (the heavy-duty study's 60 000 steps at 0.5 ms gave
+    /// 33 runs by work) left a thread idle and most lanes of the last group empty; with one
+    /// task of `CHUNK` per thread (133 runs at 2 ms) the threads still spent ≈ 15 % of the
+    /// study idle (`run --shard 0/100`: 1.69 of 2 cores, 1.94 in a single chunk of 1200 runs).
     fn chunk_hint(&self) -> ChunkHint {
-        let min = (CHUNK * rayon::current_num_threads()) as u64;
+        let min = (4 * CHUNK * rayon::current_num_threads()) as u64;
         ChunkHint {
             min_runs: min.min(ChunkHint::CPU.max_runs),
             ..ChunkHint::CPU
@@ -704,6 +732,39 @@ impl Backend for CpuSimd {
 mod tests {
     use super::*;
     use crate::model::road::{self, RoadClass, RoadProfile, RoadSpec};
+
+    /// Tasks cover the group in order, in whole lane groups (only the last may be partial), at
+    /// most `CHUNK` each, the lane groups spread within one of each other, and a multiple of the
+    /// thread count where there are enough lane groups.
+    #[test]
+    fn tasks_spread_the_lane_groups_evenly_over_the_threads() {
+        for threads in 1..=5 {
+            for n in 1..=700 {
+                let t = task_lengths(n, threads);
+                assert_eq!(
+                    t.iter().sum::<usize>(),
+                    n,
+                    "n {n}, threads {threads}: {t:?}"
+                );
+                assert!(t.iter().all(|&l| l > 0 && l <= CHUNK), "{t:?}");
+                assert!(t[..t.len() - 1].iter().all(|&l| l % LANES == 0), "{t:?}");
+                let g: Vec<usize> = t.iter().map(|l| l.div_ceil(LANES)).collect();
+                assert!(
+                    g.iter().max().unwrap() - g.iter().min().unwrap() <= 1,
+                    "{t:?}"
+                );
+                let groups = n.div_ceil(LANES);
+                if groups >= 2 * threads {
+                    assert_eq!(t.len() % threads, 0, "n {n}, threads {threads}: {t:?}");
+                    assert!(t.len() >= 2 * threads);
+                } else {
+                    assert_eq!(t.len(), groups, "n {n}, threads {threads}: {t:?}");
+                }
+            }
+        }
+        // The heavy-duty study's chunk at 2 ms on two threads (it was 40 + 40 + 40 + 13).
+        assert_eq!(task_lengths(133, 2), vec![40, 32, 32, 29]);
+    }
 
     /// The lanes' road lookup is `road::interp_periodic` bit for bit, lane by lane: roads of
     /// different lengths and a flat road side by side in one group, positions before, inside and
