@@ -101,6 +101,24 @@ fn storage(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
+/// `make()` inside a validation error scope of `device`: its value, or the validation error as
+/// [`GpuError::Shader`] (shader modules, layouts and pipelines report their errors this way).
+fn validated<T>(
+    device: &wgpu::Device,
+    info: &wgpu::AdapterInfo,
+    make: impl FnOnce() -> T,
+) -> Result<T, GpuError> {
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let value = make();
+    match pollster::block_on(scope.pop()) {
+        Some(e) => Err(GpuError::Shader {
+            adapter: describe(info),
+            reason: e.to_string(),
+        }),
+        None => Ok(value),
+    }
+}
+
 impl Gpu {
     /// Selects the adapter (see `adapter`), creates the device with the adapter's own limits, and
     /// builds the kernel. Errors carry wgpu's reason (and, for a missing adapter, the fix).
@@ -155,17 +173,12 @@ impl Gpu {
         let mut g = Gpu::with_source(options, &source)?;
         g.params_in = params_in;
         if unroll && std::env::var_os("ROLLSWEEP_GPU_SOURCE").is_none() {
-            let scope = g.device.push_error_scope(wgpu::ErrorFilter::Validation);
-            let module = g.device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("rollsweep integrate (axle loops written out)"),
-                source: wgpu::ShaderSource::Wgsl(shader_source_with(params_in, true).into()),
-            });
-            if let Some(e) = pollster::block_on(scope.pop()) {
-                return Err(GpuError::Shader {
-                    adapter: describe(&g.info),
-                    reason: e.to_string(),
-                });
-            }
+            let module = validated(&g.device, &g.info, || {
+                g.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some("rollsweep integrate (axle loops written out)"),
+                    source: wgpu::ShaderSource::Wgsl(shader_source_with(params_in, true).into()),
+                })
+            })?;
             g.module_unrolled = Some(module);
         }
         Ok(g)
@@ -208,44 +221,40 @@ impl Gpu {
             *lost_sink.lock().unwrap() = Some(format!("{reason:?}: {msg}"));
         });
 
-        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("rollsweep integrate"),
-            source: wgpu::ShaderSource::Wgsl(source.into()),
-        });
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("rollsweep bindings"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-                storage(1, true),
-                storage(2, false),
-                storage(3, false),
-                storage(4, true),
-                storage(5, true),
-                storage(6, false),
-                storage(7, false),
-            ],
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("rollsweep pipeline layout"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::Shader {
-                adapter: describe(&info),
-                reason: e.to_string(),
+        let (module, layout, pipeline_layout) = validated(&device, &info, || {
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("rollsweep integrate"),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
             });
-        }
+            let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("rollsweep bindings"),
+                entries: &[
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 0,
+                        visibility: wgpu::ShaderStages::COMPUTE,
+                        ty: wgpu::BindingType::Buffer {
+                            ty: wgpu::BufferBindingType::Uniform,
+                            has_dynamic_offset: false,
+                            min_binding_size: None,
+                        },
+                        count: None,
+                    },
+                    storage(1, true),
+                    storage(2, false),
+                    storage(3, false),
+                    storage(4, true),
+                    storage(5, true),
+                    storage(6, false),
+                    storage(7, false),
+                ],
+            });
+            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("rollsweep pipeline layout"),
+                bind_group_layouts: &[Some(&layout)],
+                immediate_size: 0,
+            });
+            (module, layout, pipeline_layout)
+        })?;
         Ok(Gpu {
             info,
             limits,
@@ -295,34 +304,28 @@ impl Gpu {
                 ),
             });
         }
-        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let constants = [
             ("AXLES", axles as f64),
             ("WORKGROUP_SIZE", workgroup_size as f64),
             ("TRACING", if tracing { 1.0 } else { 0.0 }),
         ];
-        let pipeline = self
-            .device
-            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some("rollsweep integrate"),
-                layout: Some(&self.pipeline_layout),
-                module: match &self.module_unrolled {
-                    Some(m) if axles != 0 && axles <= UNROLL_AXLES => m,
-                    _ => &self.module,
-                },
-                entry_point: Some(ENTRY_POINT),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &constants,
-                    ..Default::default()
-                },
-                cache: None,
-            });
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::Shader {
-                adapter: describe(&self.info),
-                reason: e.to_string(),
-            });
-        }
+        let pipeline = validated(&self.device, &self.info, || {
+            self.device
+                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some("rollsweep integrate"),
+                    layout: Some(&self.pipeline_layout),
+                    module: match &self.module_unrolled {
+                        Some(m) if axles != 0 && axles <= UNROLL_AXLES => m,
+                        _ => &self.module,
+                    },
+                    entry_point: Some(ENTRY_POINT),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants,
+                        ..Default::default()
+                    },
+                    cache: None,
+                })
+        })?;
         cache.insert((axles, workgroup_size, tracing), pipeline.clone());
         Ok(pipeline)
     }
