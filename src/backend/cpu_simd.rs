@@ -144,10 +144,16 @@ struct Run<'a> {
 }
 
 /// Every road of a call in one `f32` buffer, each profile's left then right track, and two zero
-/// samples at the end: the sentinel a flat road's lanes read (and discard). The lanes' road lookup
-/// indexes this one slice with per-lane offsets computed in lanes, instead of a per-lane slice.
+/// samples at the end: the sentinel a flat road's lanes read (and discard). The scalar path's
+/// views are slices of `buf`; the lanes' road lookup indexes `pairs`, at the same offsets, with
+/// per-lane offsets computed in lanes, instead of a per-lane slice.
 struct RoadStore {
     buf: Vec<f32>,
+    /// Per sample `k` of `buf`, `[z_k, z_next − z_k]` with `z_next` the track's next sample (its
+    /// first after its last: the profile is periodic), the difference in `f32` as
+    /// `road::interp_periodic` forms it: one 8-byte load per lane gives a lookup both numbers it
+    /// reads (two loads and a wrap-around test per lane were a seventh of the lane loop).
+    pairs: Vec<[f32; 2]>,
     /// Per road of the batch, the offsets of its left and right tracks.
     off: Vec<[i32; 2]>,
 }
@@ -176,7 +182,19 @@ impl RoadStore {
             off.push([l, rr]);
         }
         buf.extend([0.0, 0.0]);
-        RoadStore { buf, off }
+        let mut pairs = Vec::with_capacity(buf.len());
+        for r in roads {
+            for track in [&r.left, &r.right] {
+                let z: Vec<f32> = track.iter().map(|&z| z as f32).collect();
+                for (k, &a) in z.iter().enumerate() {
+                    let b = if k + 1 == z.len() { z[0] } else { z[k + 1] };
+                    pairs.push([a, b - a]);
+                }
+            }
+        }
+        pairs.extend([[0.0, 0.0], [0.0, 0.0]]);
+        debug_assert_eq!(pairs.len(), buf.len());
+        RoadStore { buf, pairs, off }
     }
 
     /// The flat road's offset: the two zero samples at the end.
@@ -210,13 +228,11 @@ impl RoadStore {
 struct LaneInputs<'a> {
     p: [Params<f32>; LANES],
     road: [RoadView<'a, f32>; LANES],
-    /// Every road of the call ([`RoadStore::buf`]).
-    store: &'a [f32],
-    /// Per lane, where its left and right tracks start in `store`, and their sample counts.
+    /// Every road of the call as sample pairs ([`RoadStore::pairs`]).
+    store: &'a [[f32; 2]],
+    /// Per lane, where its left and right tracks start in `store`.
     off_left: [i32; LANES],
     off_right: [i32; LANES],
-    len_left: [i32; LANES],
-    len_right: [i32; LANES],
     /// Samples of the left and right tracks, and their spacing, per lane.
     n_left: F32x8,
     n_right: F32x8,
@@ -234,8 +250,6 @@ impl LaneInputs<'_> {
     /// Takes lane `l`'s constants from `p[l]` and `road[l]`, and the group's common kind.
     fn refresh(&mut self, l: usize) {
         let (p, r) = (&self.p[l], &self.road[l]);
-        self.len_left[l] = r.left.len() as i32;
-        self.len_right[l] = r.right.len() as i32;
         self.n_left.0[l] = r.left.len() as f32;
         self.n_right.0[l] = r.right.len() as f32;
         self.dx.0[l] = r.dx;
@@ -254,15 +268,15 @@ impl LaneInputs<'_> {
 
 impl RoadLookup<F32x8> for LaneInputs<'_> {
     /// `road::interp_periodic` per lane, its arithmetic in lanes (the same operations, so the
-    /// same bits), the sample indices too (32-bit lanes into [`RoadStore::buf`]), and only the
-    /// two loads one lane at a time. A flat lane (no samples) reads the store's two zero samples
-    /// (its `i0f` is 0: `floor(NaN).min(−1).max(0)`) and its result is replaced by zero.
+    /// same bits), the sample indices too (32-bit lanes into [`RoadStore::pairs`]), and only the
+    /// one load of a sample pair one lane at a time. A flat lane (no samples) reads the store's
+    /// zero pair (its `i0f` is 0: `floor(NaN).min(−1).max(0)`) and its result is replaced by zero.
     #[inline(always)]
     fn height_slope(&self, left: bool, x: F32x8) -> (F32x8, F32x8) {
-        let (nf, off, len) = if left {
-            (self.n_left, &self.off_left, &self.len_left)
+        let (nf, off) = if left {
+            (self.n_left, &self.off_left)
         } else {
-            (self.n_right, &self.off_right, &self.len_right)
+            (self.n_right, &self.off_right)
         };
         let dx = self.dx;
         let period = dx * nf;
@@ -276,31 +290,26 @@ impl RoadLookup<F32x8> for LaneInputs<'_> {
         // shorter than that), `i + 2²³` is exact and its mantissa bits are `i` — a vector add
         // and integer subtract where `as i32` (saturating, NaN-checked) went lane by lane.
         let mut j0 = [0i32; LANES];
-        let mut j1 = [0i32; LANES];
         for l in 0..LANES {
             let i0 = ((i0f.0[l] + TWO_23).to_bits() as i32).wrapping_sub(TWO_23.to_bits() as i32);
-            let k = i0 + 1;
-            j0[l] = off[l] + i0;
-            j1[l] = off[l] + if k == len[l] { 0 } else { k };
+            j0[l] = off[l].wrapping_add(i0);
         }
-        // One check of all sixteen indices, then the loads without a check per load.
+        // One check of all eight indices, then the loads without a check per load.
         let n_store = self.store.len() as u32;
         let mut inside = true;
-        for l in 0..LANES {
-            inside &= ((j0[l] as u32) < n_store) & ((j1[l] as u32) < n_store);
+        for j in j0 {
+            inside &= (j as u32) < n_store;
         }
         assert!(inside, "road lookup outside the road store");
         let mut a = [0.0f32; LANES];
-        let mut b = [0.0f32; LANES];
+        let mut d = [0.0f32; LANES];
         for l in 0..LANES {
-            // SAFETY: both indices were checked against the store's length above.
-            unsafe {
-                a[l] = *self.store.get_unchecked(j0[l] as usize);
-                b[l] = *self.store.get_unchecked(j1[l] as usize);
-            }
+            // SAFETY: the index was checked against the store's length above.
+            let [al, dl] = unsafe { *self.store.get_unchecked(j0[l] as usize) };
+            a[l] = al;
+            d[l] = dl;
         }
-        let (a, b) = (F32x8(a), F32x8(b));
-        let d = b - a;
+        let (a, d) = (F32x8(a), F32x8(d));
         let flat = nf.eq(F32x8::zero());
         (
             F32x8::select(flat, F32x8::zero(), a + f * d),
@@ -425,11 +434,9 @@ fn lanes_chunk<'a>(
     let mut inp = LaneInputs {
         p: [blank; LANES],
         road: [flat; LANES],
-        store: &store.buf,
+        store: &store.pairs,
         off_left: [store.sentinel(); LANES],
         off_right: [store.sentinel(); LANES],
-        len_left: [0; LANES],
-        len_right: [0; LANES],
         n_left: z,
         n_right: z,
         dx: F32x8::one(),
@@ -786,11 +793,9 @@ mod tests {
         let mut inp = LaneInputs {
             p: [Params::<f32>::default(); LANES],
             road: [flat; LANES],
-            store: &store.buf,
+            store: &store.pairs,
             off_left: [s; LANES],
             off_right: [s; LANES],
-            len_left: [0; LANES],
-            len_right: [0; LANES],
             n_left: F32x8::zero(),
             n_right: F32x8::zero(),
             dx: F32x8::one(),
