@@ -225,7 +225,7 @@ impl RoadStore {
 
 /// Lane inputs: per-lane road and steering lookups on the lanes' own `f32` parameters, with the
 /// per-vehicle constants they need already in lanes (set as a lane is filled).
-struct LaneInputs<'a> {
+struct LaneInputs<'a, const ROUND: bool> {
     p: [Params<f32>; LANES],
     road: [RoadView<'a, f32>; LANES],
     /// Every road of the call as sample pairs ([`RoadStore::pairs`]).
@@ -246,7 +246,7 @@ struct LaneInputs<'a> {
     kind: Option<u32>,
 }
 
-impl LaneInputs<'_> {
+impl<const ROUND: bool> LaneInputs<'_, ROUND> {
     /// Takes lane `l`'s constants from `p[l]` and `road[l]`, and the group's common kind.
     fn refresh(&mut self, l: usize) {
         let (p, r) = (&self.p[l], &self.road[l]);
@@ -266,7 +266,7 @@ impl LaneInputs<'_> {
     }
 }
 
-impl RoadLookup<F32x8> for LaneInputs<'_> {
+impl<const ROUND: bool> RoadLookup<F32x8> for LaneInputs<'_, ROUND> {
     /// `road::interp_periodic` per lane, its arithmetic in lanes (the same operations, so the
     /// same bits), the sample indices too (32-bit lanes into [`RoadStore::pairs`]), and only the
     /// one load of a sample pair one lane at a time. A flat lane (no samples) reads the store's
@@ -280,11 +280,11 @@ impl RoadLookup<F32x8> for LaneInputs<'_> {
         };
         let dx = self.dx;
         let period = dx * nf;
-        let xw = x - period * floor(x / period);
+        let xw = x - period * floor::<ROUND>(x / period);
         let s = xw / dx;
         // An integer in [0, n − 1] for a lane with samples, 0 for a flat lane; never NaN (`min`
         // gives the bound for a NaN).
-        let i0f = floor(s).min(nf - F32x8::one()).max(F32x8::zero());
+        let i0f = floor::<ROUND>(s).min(nf - F32x8::one()).max(F32x8::zero());
         let f = s - i0f;
         // The indices in 32-bit lanes: for an integer 0 ≤ i < 2²³ (`RoadStore` holds tracks
         // shorter than that), `i + 2²³` is exact and its mantissa bits are `i` — a vector add
@@ -318,7 +318,7 @@ impl RoadLookup<F32x8> for LaneInputs<'_> {
     }
 }
 
-impl Inputs<F32x8> for LaneInputs<'_> {
+impl<const ROUND: bool> Inputs<F32x8> for LaneInputs<'_, ROUND> {
     #[inline(always)]
     fn swa(&self, t: F32x8, stage: F32x8, t_rev: F32x8) -> F32x8 {
         use crate::model::params::maneuver_kind as mk;
@@ -363,11 +363,16 @@ impl Inputs<F32x8> for LaneInputs<'_> {
 /// 2²³: below it, `i + 2²³` holds the integer `i` in its mantissa bits.
 const TWO_23: f32 = 8_388_608.0;
 
-/// `f32::floor` per lane by the 1.5·2²³ rounding trick: exact for |x| < 2²² and for |x| ≥ 2²³
-/// (already integers); the road lookup's arguments (a path position over the profile's period,
-/// and in samples) stay far below 2²².
+/// `f32::floor` per lane. With `ROUND` (the AVX2 loop, where SSE4.1's `roundps` exists) `std`'s
+/// floor, one `vroundps`; without it (the baseline loop: x86-64's SSE2 has no rounding
+/// instruction, and `f32::floor` is a library call per lane) the 1.5·2²³ rounding trick, exact
+/// for |x| < 2²² and for |x| ≥ 2²³ (already integers): the same bits, as the road lookup's
+/// arguments (a path position over the profile's period, and in samples) stay far below 2²².
 #[inline(always)]
-fn floor(x: F32x8) -> F32x8 {
+fn floor<const ROUND: bool>(x: F32x8) -> F32x8 {
+    if ROUND {
+        return F32x8(x.0.map(f32::floor));
+    }
     // In lane operations (compares and blends), the same arithmetic per lane.
     let m = F32x8::splat(12_582_912.0);
     let t = F32x8::select(x.ge(F32x8::zero()), (x + m) - m, (x - m) + m);
@@ -413,7 +418,7 @@ fn zeroed<V: Copy>() -> V {
 
 /// Integrates the runs of one chunk (same [`Shape`]); returns `(job, outcome)` pairs.
 #[inline(always)]
-fn lanes_chunk<'a>(
+fn lanes_chunk<'a, const ROUND: bool>(
     sh: &Shape,
     store: &'a RoadStore,
     runs: &mut dyn Iterator<Item = Run<'a>>,
@@ -458,7 +463,7 @@ fn lanes_chunk<'a>(
                     p8: &mut Params<F32x8>,
                     st8: &mut State<F32x8>,
                     lim: &mut Limits<F32x8>,
-                    inp: &mut LaneInputs<'a>,
+                    inp: &mut LaneInputs<'a, ROUND>,
                     job: &mut [usize; LANES],
                     out: &mut Vec<(usize, Outcome)>|
      -> bool {
@@ -496,7 +501,7 @@ fn lanes_chunk<'a>(
     // Empty lanes repeat a live lane's vehicle (its result is never read).
     let pad = |p8: &mut Params<F32x8>,
                st8: &mut State<F32x8>,
-               inp: &mut LaneInputs<'a>,
+               inp: &mut LaneInputs<'a, ROUND>,
                lim: &mut Limits<F32x8>,
                live: u32,
                l: usize| {
@@ -569,7 +574,7 @@ unsafe fn lanes_chunk_avx2<'a>(
     finished: &AtomicU64,
     stats: &LaneStats,
 ) {
-    lanes_chunk(sh, store, runs, out, finished, stats)
+    lanes_chunk::<true>(sh, store, runs, out, finished, stats)
 }
 
 fn lanes_chunk_baseline<'a>(
@@ -580,7 +585,7 @@ fn lanes_chunk_baseline<'a>(
     finished: &AtomicU64,
     stats: &LaneStats,
 ) {
-    lanes_chunk(sh, store, runs, out, finished, stats)
+    lanes_chunk::<false>(sh, store, runs, out, finished, stats)
 }
 
 impl CpuSimd {
@@ -778,6 +783,12 @@ mod tests {
     /// many periods beyond the profile, on the nodes and at the wrap-around.
     #[test]
     fn lane_road_lookup_is_interp_periodic_bit_for_bit() {
+        // Both floors: `vroundps`'s (the AVX2 loop) and the rounding trick's (the baseline).
+        road_lookup_matches::<true>();
+        road_lookup_matches::<false>();
+    }
+
+    fn road_lookup_matches<const ROUND: bool>() {
         let roads = vec![
             road::generate(&RoadSpec::new(RoadClass::C, 409.6, 0.1), 3),
             road::generate(&RoadSpec::new(RoadClass::B, 51.2, 0.05), 4),
@@ -790,7 +801,7 @@ mod tests {
         let store = RoadStore::new(&roads);
         let flat = RoadView::<f32>::flat();
         let s = store.sentinel();
-        let mut inp = LaneInputs {
+        let mut inp = LaneInputs::<ROUND> {
             p: [Params::<f32>::default(); LANES],
             road: [flat; LANES],
             store: &store.pairs,
