@@ -118,6 +118,11 @@ pub struct Aux<R> {
     pub curb_rate: R,
     /// Total lateral curb force, N.
     pub curb_force: R,
+    /// `(sin, cos)` of the sprung body's arm angle `φ + sprung_arm_angle_rad` and of each axle's
+    /// roll angle `φ_u` in the state evaluated: the boundary margin of that state reuses them
+    /// (`model::contact_lanes`).
+    pub sc_body: (R, R),
+    pub sc_axle: [(R, R); MAX_AXLES],
 }
 
 /// Smallest forward speed used in slip angles, m/s (slip stays finite at standstill).
@@ -465,6 +470,8 @@ pub fn equations<L: lane::Lane, Q: RoadLookup<L>>(
     let es = p.sprung_arm_m;
     let psi = phi + p.sprung_arm_angle_rad;
     let (ss, cs) = psi.sin_cos();
+    aux.sc_body = (ss, cs);
+    aux.sc_axle = sc_u;
     let (alpha_s, beta_s, rhs2_s, _) = body_block(
         ms,
         es,

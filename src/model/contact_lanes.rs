@@ -78,6 +78,8 @@ impl<L: Lane> Scratch<L> {
                 curb_depth: z,
                 curb_rate: z,
                 curb_force: z,
+                sc_body: (z, z),
+                sc_axle: [(z, z); MAX_AXLES],
             },
         }
     }
@@ -106,17 +108,17 @@ fn critical_roll_rate<L: Lane>(mass: L, inertia: L, radius: L, g: L, alpha: L) -
 
 /// The boundary margin of the start-of-step evaluation: Eger's critical roll rate of the rigid
 /// view about the outer contact line of side `sign(φ)` plus that view's `α̇`
-/// (`step::rigid_view`, the parts the margin needs).
+/// (`step::rigid_view`, the parts the margin needs). `aux` is that of the evaluation of `y`: its
+/// sines and cosines of the body's and axles' angles are the ones the margin needs.
 #[inline(always)]
-fn boundary_margin<L: Lane>(p: &Params<L>, n: usize, y: &[L; N_DYN]) -> L {
+fn boundary_margin<L: Lane>(p: &Params<L>, n: usize, y: &[L; N_DYN], aux: &Aux<L>) -> L {
     let z = L::zero();
     let s = sgn1(y[PHI]);
     let m_tot = p.total_mass_kg;
     let j = -s;
     let ms = p.sprung_mass_kg;
     let es = p.sprung_arm_m;
-    let psi = y[PHI] + p.sprung_arm_angle_rad;
-    let (spsi, cpsi) = psi.sin_cos();
+    let (spsi, cpsi) = aux.sc_body;
     let mut bodies = [[z; 7]; MAX_AXLES + 1];
     bodies[0] = [
         ms,
@@ -132,8 +134,8 @@ fn boundary_margin<L: Lane>(p: &Params<L>, n: usize, y: &[L; N_DYN]) -> L {
     let w_tot = p.total_weight_n;
     for i in 0..n {
         let a = &p.axles[i];
-        let (phu, phud) = (y[phiu(i)], y[phiu_d(i)]);
-        let (su, cu) = phu.sin_cos();
+        let phud = y[phiu_d(i)];
+        let (su, cu) = aux.sc_axle[i];
         let eu = a.unsprung_arm_m;
         bodies[i + 1] = [
             a.unsprung_mass_kg,
@@ -244,7 +246,7 @@ pub fn step<L: Lane, I: Inputs<L>>(
             ay0 = w.aux.ay;
             ltr0 = w.aux.ltr;
             fz0 = w.aux.fz;
-            margin = boundary_margin(p, n, &st.y);
+            margin = boundary_margin(p, n, &st.y, &w.aux);
         }
         if s < 3 {
             let c = if s < 2 { half * dt } else { dt };
