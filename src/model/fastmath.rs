@@ -21,6 +21,10 @@
 //! | [`powf`] | 10⁻³ ≤ x ≤ 10³, 0 ≤ y ≤ 4 | 2.5·10⁻⁶ relative (2.0·10⁻⁶; \|y ln x\| ≤ 28 amplifies `ln`'s error) |
 //! | [`sin_2atan`] (`sin(2·atan x)` as `2x/(1 + x²)`) | \|x\| ≤ 1.8·10¹⁹ | 1.5·10⁻⁷ relative (1.2·10⁻⁷) |
 //!
+//! [`powf_normal`] is [`powf`] without its special cases (the same bits over its domain, NaN
+//! outside): the lanes' `powf` evaluates it and takes [`powf`] only for a call in which a lane
+//! falls outside (`lane::F32x8::powf`).
+//!
 //! (`f32`'s own rounding is 6·10⁻⁸ relative.) Outside the ranges: `sin_cos` loses accuracy as
 //! \|x\| grows (the three-part π/2 reduction), `exp` saturates to 0 below −87.3 and to ∞ above
 //! 88.72, `ln` of a subnormal is wrong (the model never takes one). NaN in gives NaN out.
@@ -141,15 +145,7 @@ pub fn exp(x: f32) -> f32 {
     const HI: f32 = 88.722_83; // ln(f32::MAX)
     const LO: f32 = -87.336_55; // ln(f32::MIN_POSITIVE)
     let xc = sel(x > HI, HI, sel(x < LO, LO, x));
-    let (n, ni) = round_i(xc * std::f32::consts::LOG2_E);
-    let r = n.mul_add(2.121_944_4e-4, (-n).mul_add(0.693_359_4, xc));
-    let q = r
-        .mul_add(1.987_569_1e-4, 1.398_2e-3)
-        .mul_add(r, 8.333_452e-3)
-        .mul_add(r, 4.166_579_6e-2)
-        .mul_add(r, 1.666_666_5e-1)
-        .mul_add(r, 5.000_000_1e-1);
-    let p = q.mul_add(r * r, r) + 1.0;
+    let (p, ni) = exp_reduced(xc);
     // 2ⁿ as two normal factors 2^(n/2)·2^(n − n/2): n runs from −126 to 128 over the range, past
     // what one exponent field holds at either end.
     let n1 = ni >> 1;
@@ -159,9 +155,32 @@ pub fn exp(x: f32) -> f32 {
     sel(x > HI, f32::INFINITY, sel(x < LO, 0.0, e))
 }
 
+/// `eˣ = p·2ⁿ` for `LO ≤ x ≤ HI`: `(p, n)`, `p` in about [0.7, 1.42].
+#[inline(always)]
+fn exp_reduced(xc: f32) -> (f32, i32) {
+    let (n, ni) = round_i(xc * std::f32::consts::LOG2_E);
+    let r = n.mul_add(2.121_944_4e-4, (-n).mul_add(0.693_359_4, xc));
+    let q = r
+        .mul_add(1.987_569_1e-4, 1.398_2e-3)
+        .mul_add(r, 8.333_452e-3)
+        .mul_add(r, 4.166_579_6e-2)
+        .mul_add(r, 1.666_666_5e-1)
+        .mul_add(r, 5.000_000_1e-1);
+    (q.mul_add(r * r, r) + 1.0, ni)
+}
+
 /// Natural logarithm (NaN for x < 0, −∞ for 0, ∞ for ∞).
 #[inline(always)]
 pub fn ln(x: f32) -> f32 {
+    let r = ln_normal(x);
+    let r = sel(x == f32::INFINITY, f32::INFINITY, r);
+    let r = sel(x == 0.0, f32::NEG_INFINITY, r);
+    sel(x < 0.0 || x.is_nan(), f32::NAN, r)
+}
+
+/// [`ln`] of a positive normal finite `x` (meaningless for any other).
+#[inline(always)]
+fn ln_normal(x: f32) -> f32 {
     const SQRTHF: f32 = std::f32::consts::FRAC_1_SQRT_2;
     let bits = x.to_bits();
     let e0 = ((bits >> 23) & 0xff) as i32 - 126;
@@ -182,10 +201,7 @@ pub fn ln(x: f32) -> f32 {
     let y = q * (m * z);
     let y = e.mul_add(-2.121_944_4e-4, y);
     let y = (-0.5f32).mul_add(z, y);
-    let r = e.mul_add(0.693_359_4, m + y);
-    let r = sel(x == f32::INFINITY, f32::INFINITY, r);
-    let r = sel(x == 0.0, f32::NEG_INFINITY, r);
-    sel(x < 0.0 || x.is_nan(), f32::NAN, r)
+    e.mul_add(0.693_359_4, m + y)
 }
 
 /// `xʸ` for x ≥ 0 (`eʸ ˡⁿ ˣ`; 1 for y = 0 as `std`).
@@ -193,4 +209,20 @@ pub fn ln(x: f32) -> f32 {
 pub fn powf(x: f32, y: f32) -> f32 {
     let r = exp(y * ln(x));
     sel(y == 0.0, 1.0, r)
+}
+
+/// [`powf`] where its special cases cannot arise, NaN elsewhere: for a positive normal finite
+/// `x` and `|y ln x| ≤ 87`, the same bits as `powf(x, y)` — `ln`'s and `exp`'s range selects do
+/// not fire there, `y = 0` gives `e⁰ = 1` exactly, and `p·2ⁿ` in one multiplication rounds the
+/// same exact product as `exp`'s `p·2^(n/2)·2^(n − n/2)` (its first product is exact) — in fewer
+/// operations. For every other input (zero, subnormal, infinite or NaN `x`, NaN `y`, a result
+/// beyond f32's normal range) it returns NaN, and the caller takes [`powf`] (`lane::F32x8::powf`:
+/// one test for the eight lanes).
+#[inline(always)]
+pub fn powf_normal(x: f32, y: f32) -> f32 {
+    let t = y * ln_normal(x);
+    let (p, ni) = exp_reduced(t);
+    let r = p * f32::from_bits(((ni + 127) as u32) << 23);
+    let ok = x >= f32::MIN_POSITIVE && x <= f32::MAX && t.abs() <= 87.0;
+    sel(ok, r, f32::NAN)
 }

@@ -465,7 +465,14 @@ impl Lane for F32x8 {
     }
     #[inline(always)]
     fn powf(self, e: Self) -> Self {
-        self.zip(e, fastmath::powf)
+        // `fastmath::powf`'s bits: its common case without the special cases' selects, and the
+        // whole function for the eight lanes in the rare call where a lane needs them.
+        let r = self.zip(e, fastmath::powf_normal);
+        if F32x8::any(r.ne(r)) {
+            powf_lanes_cold(self, e)
+        } else {
+            r
+        }
     }
     #[inline(always)]
     fn madd(self, b: Self, c: Self) -> Self {
@@ -475,6 +482,14 @@ impl Lane for F32x8 {
         }
         F32x8(r)
     }
+}
+
+/// [`fastmath::powf`] in every lane, out of line: the rare call of [`F32x8::powf`] in which a lane
+/// needs its special cases (inline, its code cost the lane loop registers on every call).
+#[cold]
+#[inline(never)]
+fn powf_lanes_cold(x: F32x8, y: F32x8) -> F32x8 {
+    x.zip(y, fastmath::powf)
 }
 
 #[cfg(test)]
@@ -501,5 +516,100 @@ mod tests {
             1.0,
             "max with NaN gives the other operand, as f32::max"
         );
+    }
+
+    /// `F32x8::powf` (the special-case-free `fastmath::powf_normal`, the whole `fastmath::powf`
+    /// when a lane needs it) gives `fastmath::powf`'s bits in every lane: over the normal range
+    /// and through every special case, mixed in one vector with ordinary lanes.
+    #[test]
+    fn lane_powf_is_fastmath_powf_bit_for_bit() {
+        let xs = [
+            0.0,
+            -0.0,
+            1e-45,
+            1e-39,
+            f32::MIN_POSITIVE,
+            1e-30,
+            1e-3,
+            0.37,
+            1.0,
+            1.7,
+            1e3,
+            3e38,
+            f32::MAX,
+            f32::INFINITY,
+            -2.0,
+            f32::NAN,
+        ];
+        let ys = [
+            0.0,
+            -0.0,
+            0.5,
+            1.0,
+            1.35,
+            2.0,
+            4.0,
+            -1.3,
+            40.0,
+            -40.0,
+            f32::NAN,
+        ];
+        let mut checked = 0;
+        let mut fast = 0;
+        for &x in &xs {
+            for &y in &ys {
+                // The case in lane 3, ordinary lanes around it (the slow path for all then).
+                let xv = F32x8([1.2, 0.8, 2.0, x, 1.1, 0.5, 3.0, 1.0]);
+                let yv = F32x8([1.35, 1.35, 0.0, y, 2.0, 1.3, 1.4, 1.35]);
+                let r = xv.powf(yv);
+                for l in 0..8 {
+                    let want = fastmath::powf(xv.0[l], yv.0[l]);
+                    assert!(
+                        r.0[l].to_bits() == want.to_bits() || (r.0[l].is_nan() && want.is_nan()),
+                        "powf({}, {}) = {} in lanes, {want} in fastmath",
+                        xv.0[l],
+                        yv.0[l],
+                        r.0[l]
+                    );
+                    checked += 1;
+                }
+                let direct = fastmath::powf_normal(x, y);
+                if !direct.is_nan() {
+                    assert_eq!(
+                        direct.to_bits(),
+                        fastmath::powf(x, y).to_bits(),
+                        "({x}, {y})"
+                    );
+                    fast += 1;
+                }
+            }
+        }
+        assert_eq!(checked, xs.len() * ys.len() * 8);
+        // Dense: every lane on the fast path, against fastmath::powf lane by lane.
+        let mut u = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            u ^= u << 13;
+            u ^= u >> 7;
+            u ^= u << 17;
+            (u >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..100_000 {
+            let x = F32x8(std::array::from_fn(|_| {
+                (next() * 60.0 - 30.0).exp2() as f32
+            }));
+            let y = F32x8(std::array::from_fn(|_| (next() * 4.0) as f32));
+            let r = x.powf(y);
+            for l in 0..8 {
+                assert_eq!(
+                    r.0[l].to_bits(),
+                    fastmath::powf(x.0[l], y.0[l]).to_bits(),
+                    "powf({}, {})",
+                    x.0[l],
+                    y.0[l]
+                );
+            }
+            fast += usize::from(!fastmath::powf_normal(x.0[0], y.0[0]).is_nan());
+        }
+        assert!(fast > 100_000, "the fast path was taken {fast} times");
     }
 }
