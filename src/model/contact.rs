@@ -331,108 +331,114 @@ pub fn equations<L: lane::Lane, Q: RoadLookup<L>>(
             z
         };
         let (sd, cd) = steer.sin_cos();
-        for side in 0..2 {
-            let left = side == 0;
-            let j = if left { L::one() } else { -L::one() };
-            // Suspension.
-            // `Lane::madd`: fused in lanes, the reference's `a·b + c` in a scalar.
-            let jb = j * b;
-            let top = jb.madd(sphi, (-a.x_m).madd(th, zs));
-            let top_d = (jb * cphi).madd(phid, (-a.x_m).madd(thd, zsd));
-            let bot = jb.madd(su, z_u);
-            let bot_d = (jb * cu).madd(phud, zud);
-            let (f0, gx0) = if left {
-                (a.static_spring_left_n, a.gas_static_x_left_m)
-            } else {
-                (a.static_spring_right_n, a.gas_static_x_right_m)
-            };
-            let fs = suspension::force_of_kind(a, sh.gas[i], bot - top, bot_d - top_d, f0, gx0);
-            q_zs = q_zs + fs;
-            q_th = (-a.x_m).madd(fs, q_th);
-            let fjb = fs * j * b;
-            q_phis = fjb.madd(cphi, q_phis);
-            q_zu = q_zu - fs;
-            q_phu = (-fjb).madd(cu, q_phu);
+        // The two sides written out (`left` and `j` constants in each).
+        macro_rules! side {
+            ($side:expr) => {{
+                let side: usize = $side;
+                let left = side == 0;
+                let j = if left { L::one() } else { -L::one() };
+                // Suspension.
+                // `Lane::madd`: fused in lanes, the reference's `a·b + c` in a scalar.
+                let jb = j * b;
+                let top = jb.madd(sphi, (-a.x_m).madd(th, zs));
+                let top_d = (jb * cphi).madd(phid, (-a.x_m).madd(thd, zsd));
+                let bot = jb.madd(su, z_u);
+                let bot_d = (jb * cu).madd(phud, zud);
+                let (f0, gx0) = if left {
+                    (a.static_spring_left_n, a.gas_static_x_left_m)
+                } else {
+                    (a.static_spring_right_n, a.gas_static_x_right_m)
+                };
+                let fs = suspension::force_of_kind(a, sh.gas[i], bot - top, bot_d - top_d, f0, gx0);
+                q_zs = q_zs + fs;
+                q_th = (-a.x_m).madd(fs, q_th);
+                let fjb = fs * j * b;
+                q_phis = fjb.madd(cphi, q_phis);
+                q_zu = q_zu - fs;
+                q_phu = (-fjb).madd(cu, q_phu);
 
-            // Tire vertical force: wheel centre height vs road, unilateral.
-            let jt = j * t;
-            let lever_z = jt.madd(cu, -(eu * su)); // ∂z_wc/∂φ_u (= lateral offset of the wheel centre)
-            let z_wc = eu.madd(cu, jt.madd(su, hrc + z_u));
-            let (h, slope) = if sh.road {
-                road.height_slope(left, y[X] + a.x_m)
-            } else {
-                (z, z)
-            };
-            let static_load = if left {
-                a.static_tire_load_left_n
-            } else {
-                a.static_tire_load_right_n
-            };
-            let k = a.tire_vertical_stiffness_npm * n_t;
-            let c = a.tire_vertical_damping_nspm * n_t;
-            let free_radius = a.wheel_radius_m + static_load / k;
-            let defl = free_radius - (z_wc - h);
-            let defl_d = slope.madd(u, -lever_z.madd(phud, zud));
-            let fz = k.madd(defl, c * defl_d).max(z);
-            q_zu = q_zu + fz;
-            q_phu = fz.madd(lever_z, q_phu);
-            aux.fz[2 * i + side] = fz;
-            if left {
-                fz_left = fz_left + fz;
-            } else {
-                fz_right = fz_right + fz;
-            }
+                // Tire vertical force: wheel centre height vs road, unilateral.
+                let jt = j * t;
+                let lever_z = jt.madd(cu, -(eu * su)); // ∂z_wc/∂φ_u (= lateral offset of the wheel centre)
+                let z_wc = eu.madd(cu, jt.madd(su, hrc + z_u));
+                let (h, slope) = if sh.road {
+                    road.height_slope(left, y[X] + a.x_m)
+                } else {
+                    (z, z)
+                };
+                let static_load = if left {
+                    a.static_tire_load_left_n
+                } else {
+                    a.static_tire_load_right_n
+                };
+                let k = a.tire_vertical_stiffness_npm * n_t;
+                let c = a.tire_vertical_damping_nspm * n_t;
+                let free_radius = a.wheel_radius_m + static_load / k;
+                let defl = free_radius - (z_wc - h);
+                let defl_d = slope.madd(u, -lever_z.madd(phud, zud));
+                let fz = k.madd(defl, c * defl_d).max(z);
+                q_zu = q_zu + fz;
+                q_phu = fz.madd(lever_z, q_phu);
+                aux.fz[2 * i + side] = fz;
+                if left {
+                    fz_left = fz_left + fz;
+                } else {
+                    fz_right = fz_right + fz;
+                }
 
-            // Tire horizontal forces at the contact material point (j t, −h_rc) from the roll centre.
-            let lever_y = hrc.madd(cu, -(jt * su)); // ∂y_contact/∂φ_u
-            let vx = (-jt).madd(r, u);
-            let vy = lever_y.madd(phud, a.x_m.madd(r, v));
-            let vxw = vx.madd(cd, vy * sd);
-            let vyw = vy.madd(cd, -vx * sd);
-            let alpha = vyw.atan2(vxw.abs().max(L::c(SLIP_SPEED_MIN)));
-            let roll_res = p.rolling_resistance * fz * vxw.signum();
-            let fxw_cmd = (L::c(0.5) * a.drive_share).madd(fdrive, -roll_res);
-            let (fxw, fyw) = tire_forces(p, j, n_t, fz, alpha, phu, fxw_cmd);
-            let fx = fxw.madd(cd, -(fyw * sd));
-            let fy = fxw.madd(sd, fyw * cd);
-            fx_sum = fx_sum + fx;
-            q_y = q_y + fy;
-            mz = (-jt).madd(fx, a.x_m.madd(fy, mz));
-            q_phu = fy.madd(lever_y, q_phu);
+                // Tire horizontal forces at the contact material point (j t, −h_rc) from the roll centre.
+                let lever_y = hrc.madd(cu, -(jt * su)); // ∂y_contact/∂φ_u
+                let vx = (-jt).madd(r, u);
+                let vy = lever_y.madd(phud, a.x_m.madd(r, v));
+                let vxw = vx.madd(cd, vy * sd);
+                let vyw = vy.madd(cd, -vx * sd);
+                let alpha = vyw.atan2(vxw.abs().max(L::c(SLIP_SPEED_MIN)));
+                let roll_res = p.rolling_resistance * fz * vxw.signum();
+                let fxw_cmd = (L::c(0.5) * a.drive_share).madd(fdrive, -roll_res);
+                let (fxw, fyw) = tire_forces(p, j, n_t, fz, alpha, phu, fxw_cmd);
+                let fx = fxw.madd(cd, -(fyw * sd));
+                let fy = fxw.madd(sd, fyw * cd);
+                fx_sum = fx_sum + fx;
+                q_y = q_y + fy;
+                mz = (-jt).madd(fx, a.x_m.madd(fy, mz));
+                q_phu = fy.madd(lever_y, q_phu);
 
-            // Curb: lateral Lankarani–Nikravesh force on the wheel of the side facing the curb
-            // (`on`, per lane; the updates below are the ones of the lanes that are on).
-            let on = if sh.curb {
-                p.curb_active.gt(z) & j.eq(curb_side)
-            } else {
-                L::mask(false)
-            };
-            if L::any(on) {
-                // The wheel point at curb height carries the force: depth, rate and virtual work
-                // all at that point (small yaw: lateral offset x_i ψ).
-                let dh = p.curb_height_m - hrc;
-                let lever_c = -j * t * su - dh * cu;
-                let y_k = y[Y] + a.x_m * y[PSI] + j * t * cu - dh * su;
-                let depth = j * (y_k - p.curb_y_m);
-                let depth_d = j * (v + a.x_m * r + lever_c * phud);
-                let fc = lankarani_nikravesh(
-                    p.curb_stiffness,
-                    p.curb_exponent,
-                    p.curb_restitution,
-                    depth,
-                    depth_d,
-                    curb_v0,
-                );
-                let deeper = on & depth.gt(curb_depth);
-                curb_depth = L::select(deeper, depth, curb_depth);
-                aux.curb_rate = L::select(deeper, depth_d, aux.curb_rate);
-                let f = -j * fc; // pushes away from the curb
-                aux.curb_force = L::select(on, aux.curb_force + f, aux.curb_force);
-                q_y = L::select(on, q_y + f, q_y);
-                mz = L::select(on, mz + a.x_m * f, mz);
-                q_phu = L::select(on, q_phu + f * lever_c, q_phu);
-            }
+                // Curb: lateral Lankarani–Nikravesh force on the wheel of the side facing the curb
+                // (`on`, per lane; the updates below are the ones of the lanes that are on).
+                let on = if sh.curb {
+                    p.curb_active.gt(z) & j.eq(curb_side)
+                } else {
+                    L::mask(false)
+                };
+                if L::any(on) {
+                    // The wheel point at curb height carries the force: depth, rate and virtual work
+                    // all at that point (small yaw: lateral offset x_i ψ).
+                    let dh = p.curb_height_m - hrc;
+                    let lever_c = -j * t * su - dh * cu;
+                    let y_k = y[Y] + a.x_m * y[PSI] + j * t * cu - dh * su;
+                    let depth = j * (y_k - p.curb_y_m);
+                    let depth_d = j * (v + a.x_m * r + lever_c * phud);
+                    let fc = lankarani_nikravesh(
+                        p.curb_stiffness,
+                        p.curb_exponent,
+                        p.curb_restitution,
+                        depth,
+                        depth_d,
+                        curb_v0,
+                    );
+                    let deeper = on & depth.gt(curb_depth);
+                    curb_depth = L::select(deeper, depth, curb_depth);
+                    aux.curb_rate = L::select(deeper, depth_d, aux.curb_rate);
+                    let f = -j * fc; // pushes away from the curb
+                    aux.curb_force = L::select(on, aux.curb_force + f, aux.curb_force);
+                    q_y = L::select(on, q_y + f, q_y);
+                    mz = L::select(on, mz + a.x_m * f, mz);
+                    q_phu = L::select(on, q_phu + f * lever_c, q_phu);
+                }
+            }};
         }
+        side!(0);
+        side!(1);
         // Anti-roll bar.
         let m_arb = a.arb_nmprad * (phi - phu);
         q_phis = q_phis - m_arb;
