@@ -325,12 +325,12 @@ pub fn equations<L: lane::Lane, Q: RoadLookup<L>>(
         let eu = a.unsprung_arm_m;
         let hrc = a.roll_centre_height_m;
         let n_t = a.tires_per_side;
-        let steer = if sh.steered[i] {
-            maneuver::axle_steer(a.ackermann_ratio, delta1)
+        // An axle that is not steered: (sin 0, cos 0) = (0, 1) exactly, as every sin_cos gives.
+        let (sd, cd) = if sh.steered[i] {
+            maneuver::axle_steer(a.ackermann_ratio, delta1).sin_cos()
         } else {
-            z
+            (z, L::one())
         };
-        let (sd, cd) = steer.sin_cos();
         // The two sides written out (`left` and `j` constants in each).
         macro_rules! side {
             ($side:expr) => {{
