@@ -331,7 +331,10 @@ pub fn equations<L: lane::Lane, Q: RoadLookup<L>>(
         } else {
             (z, L::one())
         };
-        // The two sides written out (`left` and `j` constants in each).
+        // The two sides written out, `left` and `j = ±1` constants in each: the compiler folds
+        // them (`x·(±1)` is exact, so the same bits), where a loop over the sides kept their
+        // selects and its loop-carried values in registers (a seventh of the lane loop's
+        // instructions, docs/performance.md).
         macro_rules! side {
             ($side:expr) => {{
                 let side: usize = $side;
