@@ -183,13 +183,15 @@ impl RoadStore {
         }
         buf.extend([0.0, 0.0]);
         let mut pairs = Vec::with_capacity(buf.len());
+        let mut start = 0;
         for r in roads {
-            for track in [&r.left, &r.right] {
-                let z: Vec<f32> = track.iter().map(|&z| z as f32).collect();
+            for n in [r.left.len(), r.right.len()] {
+                let z = &buf[start..start + n];
                 for (k, &a) in z.iter().enumerate() {
-                    let b = if k + 1 == z.len() { z[0] } else { z[k + 1] };
+                    let b = if k + 1 == n { z[0] } else { z[k + 1] };
                     pairs.push([a, b - a]);
                 }
+                start += n;
             }
         }
         pairs.extend([[0.0, 0.0], [0.0, 0.0]]);
