@@ -1,8 +1,10 @@
-//! The vectorized CPU path (`--backend cpu-simd`): vehicles in eight `f32` lanes
-//! ([`F32x8`], one AVX2 register), structure-of-arrays parameters and state, the road-contact
-//! phase — almost every step of a run — in masked lockstep (`model::contact_lanes`). A vehicle
-//! leaves its lane as soon as a step needs the scalar path (a tire without load, so possibly a
-//! lift-off; a fixed rollover angle reached; a non-finite or diverged state): it goes on from the
+//! The vectorized CPU path (`--backend cpu-simd`): vehicles in sixteen `f32` lanes ([`Group`]:
+//! two AVX2 registers per value, so every operation is two independent instructions side by
+//! side — the lane step is paced by its dependent chains, and a second chain beside each keeps
+//! the pipelines fuller; README *Vectorized CPU path* for what it bought), structure-of-arrays
+//! parameters and state, the road-contact phase — almost every step of a run — in masked
+//! lockstep (`model::contact_lanes`). A vehicle leaves its lane as soon as a step needs the
+//! scalar path (a tire without load, so possibly a lift-off; a fixed rollover angle reached; a non-finite or diverged state): it goes on from the
 //! exact `f32` state before that step on the scalar `f32` path (`run::run_from`) and the lane
 //! takes the next vehicle. Runs with a curb, or starting outside road contact (an initial roll,
 //! an airborne release), take the scalar `f32` path from the start.
@@ -25,7 +27,7 @@ use rayon::prelude::*;
 use crate::backend::{Backend, BackendError, Batch, ChunkHint};
 use crate::model::contact::{RoadLookup, RoadView, Shape};
 use crate::model::contact_lanes::{self, lane_shape, Inputs, Limits, Scratch};
-use crate::model::lane::{F32x8, Lane};
+use crate::model::lane::{F32xN, Lane};
 use crate::model::maneuver;
 use crate::model::params::Params;
 use crate::model::run::{hold_steps, run_from, step_count, step_limit, Outcome};
@@ -33,9 +35,12 @@ use crate::model::state::{phase, State};
 use crate::model::step::initial_state_on_road;
 
 /// Lanes per batch of lockstep vehicles.
-pub const LANES: usize = 8;
+pub const LANES: usize = 16;
 
-/// Most vehicles one rayon task integrates through its eight lanes.
+/// The lockstep number: [`LANES`] `f32` vehicles.
+pub type Group = F32xN<LANES>;
+
+/// Most vehicles one rayon task integrates through its lanes.
 const CHUNK: usize = 64;
 
 /// The rayon tasks of a group of `n` runs of one shape on `threads` threads, as lengths in job
@@ -115,9 +120,9 @@ pub fn has_avx2() -> bool {
 /// Which version of the lane loop to run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Isa {
-    /// AVX2 + FMA (one register per [`F32x8`]).
+    /// AVX2 + FMA (two registers per [`Group`]).
     Avx2,
-    /// The build's baseline (SSE2 on x86-64: two registers per [`F32x8`]).
+    /// The build's baseline (SSE2 on x86-64: four registers per [`Group`]).
     Baseline,
 }
 
@@ -236,14 +241,14 @@ struct LaneInputs<'a, const ROUND: bool> {
     off_left: [i32; LANES],
     off_right: [i32; LANES],
     /// Samples of the left and right tracks, and their spacing, per lane.
-    n_left: F32x8,
-    n_right: F32x8,
-    dx: F32x8,
+    n_left: Group,
+    n_right: Group,
+    dx: Group,
     /// The steering inputs of `maneuver::steering_wheel_angle`, per lane.
-    amp: F32x8,
-    start: F32x8,
-    rate: F32x8,
-    dwell: F32x8,
+    amp: Group,
+    start: Group,
+    rate: Group,
+    dwell: Group,
     /// The maneuver kind every lane has, if they all have the same one.
     kind: Option<u32>,
 }
@@ -268,13 +273,13 @@ impl<const ROUND: bool> LaneInputs<'_, ROUND> {
     }
 }
 
-impl<const ROUND: bool> RoadLookup<F32x8> for LaneInputs<'_, ROUND> {
+impl<const ROUND: bool> RoadLookup<Group> for LaneInputs<'_, ROUND> {
     /// `road::interp_periodic` per lane, its arithmetic in lanes (the same operations, so the
     /// same bits), the sample indices too (32-bit lanes into [`RoadStore::pairs`]), and only the
     /// one load of a sample pair one lane at a time. A flat lane (no samples) reads the store's
     /// zero pair (its `i0f` is 0: `floor(NaN).min(−1).max(0)`) and its result is replaced by zero.
     #[inline(always)]
-    fn height_slope(&self, left: bool, x: F32x8) -> (F32x8, F32x8) {
+    fn height_slope(&self, left: bool, x: Group) -> (Group, Group) {
         let (nf, off) = if left {
             (self.n_left, &self.off_left)
         } else {
@@ -286,7 +291,7 @@ impl<const ROUND: bool> RoadLookup<F32x8> for LaneInputs<'_, ROUND> {
         let s = xw / dx;
         // An integer in [0, n − 1] for a lane with samples, 0 for a flat lane; never NaN (`min`
         // gives the bound for a NaN).
-        let i0f = floor::<ROUND>(s).min(nf - F32x8::one()).max(F32x8::zero());
+        let i0f = floor::<ROUND>(s).min(nf - Group::one()).max(Group::zero());
         let f = s - i0f;
         // The indices in 32-bit lanes: for an integer 0 ≤ i < 2²³ (`RoadStore` holds tracks
         // shorter than that), `i + 2²³` is exact and its mantissa bits are `i` — a vector add
@@ -296,7 +301,7 @@ impl<const ROUND: bool> RoadLookup<F32x8> for LaneInputs<'_, ROUND> {
             let i0 = ((i0f.0[l] + TWO_23).to_bits() as i32).wrapping_sub(TWO_23.to_bits() as i32);
             j0[l] = off[l].wrapping_add(i0);
         }
-        // One check of all eight indices, then the loads without a check per load.
+        // One check of all the lanes' indices, then the loads without a check per load.
         let n_store = self.store.len() as u32;
         let mut inside = true;
         for j in j0 {
@@ -311,28 +316,28 @@ impl<const ROUND: bool> RoadLookup<F32x8> for LaneInputs<'_, ROUND> {
             a[l] = al;
             d[l] = dl;
         }
-        let (a, d) = (F32x8(a), F32x8(d));
-        let flat = nf.eq(F32x8::zero());
+        let (a, d) = (F32xN(a), F32xN(d));
+        let flat = nf.eq(Group::zero());
         (
-            F32x8::select(flat, F32x8::zero(), a + f * d),
-            F32x8::select(flat, F32x8::zero(), d / dx),
+            Group::select(flat, Group::zero(), a + f * d),
+            Group::select(flat, Group::zero(), d / dx),
         )
     }
 }
 
-impl<const ROUND: bool> Inputs<F32x8> for LaneInputs<'_, ROUND> {
+impl<const ROUND: bool> Inputs<Group> for LaneInputs<'_, ROUND> {
     #[inline(always)]
-    fn swa(&self, t: F32x8, stage: F32x8, t_rev: F32x8) -> F32x8 {
+    fn swa(&self, t: Group, stage: Group, t_rev: Group) -> Group {
         use crate::model::params::maneuver_kind as mk;
         // The kinds every bundled scenario drives, in lanes: `maneuver::steering_wheel_angle`'s
         // operations on each lane (every branch evaluated, one selected), so the same bits.
-        let z = F32x8::zero();
+        let z = Group::zero();
         match self.kind {
             Some(mk::RAMP_HOLD | mk::J_TURN) => {
                 let tau = t - self.start;
                 let ramp = self.rate * tau;
-                let v = F32x8::select(self.amp.ge(z), ramp.min(self.amp), (-ramp).max(self.amp));
-                return F32x8::select(tau.le(z), z, v);
+                let v = Group::select(self.amp.ge(z), ramp.min(self.amp), (-ramp).max(self.amp));
+                return Group::select(tau.le(z), z, v);
             }
             Some(mk::FISHHOOK) => {
                 let tau = t - self.start;
@@ -341,16 +346,16 @@ impl<const ROUND: bool> Inputs<F32x8> for LaneInputs<'_, ROUND> {
                 let amp = a.abs();
                 let first = sgn * (rate * tau).min(amp);
                 let tr = t - t_rev;
-                let swing = F32x8::c(2.0) * amp / rate;
+                let swing = Group::c(2.0) * amp / rate;
                 let hold_end = swing + self.dwell;
                 let back = (-amp + rate * (tr - hold_end)).min(z);
-                let v = F32x8::select(
+                let v = Group::select(
                     tr.lt(swing),
                     amp - rate * tr,
-                    F32x8::select(tr.lt(hold_end), -amp, back),
+                    Group::select(tr.lt(hold_end), -amp, back),
                 );
-                let v = F32x8::select(stage.lt(F32x8::c(0.5)), first, sgn * v);
-                return F32x8::select(tau.le(z), z, v);
+                let v = Group::select(stage.lt(Group::c(0.5)), first, sgn * v);
+                return Group::select(tau.le(z), z, v);
             }
             _ => {}
         }
@@ -358,7 +363,7 @@ impl<const ROUND: bool> Inputs<F32x8> for LaneInputs<'_, ROUND> {
         for l in 0..LANES {
             a[l] = maneuver::steering_wheel_angle(&self.p[l], t.0[l], stage.0[l], t_rev.0[l]);
         }
-        F32x8(a)
+        F32xN(a)
     }
 }
 
@@ -371,16 +376,16 @@ const TWO_23: f32 = 8_388_608.0;
 /// for |x| < 2²² and for |x| ≥ 2²³ (already integers): the same bits, as the road lookup's
 /// arguments (a path position over the profile's period, and in samples) stay far below 2²².
 #[inline(always)]
-fn floor<const ROUND: bool>(x: F32x8) -> F32x8 {
+fn floor<const ROUND: bool>(x: Group) -> Group {
     if ROUND {
-        return F32x8(x.0.map(f32::floor));
+        return F32xN(x.0.map(f32::floor));
     }
     // In lane operations (compares and blends), the same arithmetic per lane.
-    let m = F32x8::splat(12_582_912.0);
-    let t = F32x8::select(x.ge(F32x8::zero()), (x + m) - m, (x - m) + m);
-    let fl = F32x8::select(t.gt(x), t - F32x8::one(), t);
-    let keep = x.abs().ge(F32x8::splat(8_388_608.0)) | x.ne(x);
-    F32x8::select(keep, x, fl)
+    let m = Group::splat(12_582_912.0);
+    let t = Group::select(x.ge(Group::zero()), (x + m) - m, (x - m) + m);
+    let fl = Group::select(t.gt(x), t - Group::one(), t);
+    let keep = x.abs().ge(Group::splat(8_388_608.0)) | x.ne(x);
+    Group::select(keep, x, fl)
 }
 
 /// The `f32` words of a plain-float struct (`Params<f32>`, `State<f32>`).
@@ -388,33 +393,33 @@ fn words<T: bytemuck::Pod>(x: &T) -> &[f32] {
     bytemuck::cast_slice(std::slice::from_ref(x))
 }
 
-/// Writes `src` (a struct of `f32`) into lane `lane` of `dst`, the same struct of [`F32x8`].
+/// Writes `src` (a struct of `f32`) into lane `lane` of `dst`, the same struct of [`Group`].
 fn set_lane<T: bytemuck::Pod, V: Copy>(dst: &mut V, lane: usize, src: &T) {
     let n = std::mem::size_of::<T>() / 4;
-    assert_eq!(std::mem::size_of::<V>(), n * std::mem::size_of::<F32x8>());
-    // SAFETY: `V` is the same repr(C) struct as `T` with every f32 field an F32x8 (the size
-    // check above), so it is `n` consecutive F32x8 and any bit pattern is valid.
-    let d = unsafe { std::slice::from_raw_parts_mut(dst as *mut V as *mut F32x8, n) };
+    assert_eq!(std::mem::size_of::<V>(), n * std::mem::size_of::<Group>());
+    // SAFETY: `V` is the same repr(C) struct as `T` with every f32 field a Group (the size
+    // check above), so it is `n` consecutive Group and any bit pattern is valid.
+    let d = unsafe { std::slice::from_raw_parts_mut(dst as *mut V as *mut Group, n) };
     for (k, v) in words(src).iter().enumerate() {
         d[k].0[lane] = *v;
     }
 }
 
-/// Lane `lane` of `src` (a struct of [`F32x8`]) written into `dst`.
+/// Lane `lane` of `src` (a struct of [`Group`]) written into `dst`.
 fn get_lane<T: bytemuck::Pod, V: Copy>(src: &V, lane: usize, dst: &mut T) {
     let n = std::mem::size_of::<T>() / 4;
-    assert_eq!(std::mem::size_of::<V>(), n * std::mem::size_of::<F32x8>());
+    assert_eq!(std::mem::size_of::<V>(), n * std::mem::size_of::<Group>());
     // SAFETY: as in `set_lane`.
-    let s = unsafe { std::slice::from_raw_parts(src as *const V as *const F32x8, n) };
+    let s = unsafe { std::slice::from_raw_parts(src as *const V as *const Group, n) };
     let d: &mut [f32] = bytemuck::cast_slice_mut(std::slice::from_mut(dst));
     for k in 0..n {
         d[k] = s[k].0[lane];
     }
 }
 
-/// A zeroed struct of [`F32x8`] (every field a float: zero is a valid value).
+/// A zeroed struct of [`Group`] (every field a float: zero is a valid value).
 fn zeroed<V: Copy>() -> V {
-    // SAFETY: only instantiated with `Params<F32x8>` and `State<F32x8>`, plain floats.
+    // SAFETY: only instantiated with `Params<Group>` and `State<Group>`, plain floats.
     unsafe { std::mem::zeroed() }
 }
 
@@ -428,16 +433,16 @@ fn lanes_chunk<'a, const ROUND: bool>(
     finished: &AtomicU64,
     stats: &LaneStats,
 ) {
-    let mut p8: Params<F32x8> = zeroed();
-    let mut st8: State<F32x8> = zeroed();
+    let mut pg: Params<Group> = zeroed();
+    let mut sg: State<Group> = zeroed();
     let mut lim = Limits {
-        base: F32x8::zero(),
-        limit: F32x8::zero(),
-        hold: F32x8::zero(),
+        base: Group::zero(),
+        limit: Group::zero(),
+        hold: Group::zero(),
     };
     let flat = RoadView::<f32>::flat();
     let blank = Params::<f32>::default();
-    let z = F32x8::zero();
+    let z = Group::zero();
     let mut inp = LaneInputs {
         p: [blank; LANES],
         road: [flat; LANES],
@@ -446,7 +451,7 @@ fn lanes_chunk<'a, const ROUND: bool>(
         off_right: [store.sentinel(); LANES],
         n_left: z,
         n_right: z,
-        dx: F32x8::one(),
+        dx: Group::one(),
         amp: z,
         start: z,
         rate: z,
@@ -454,7 +459,7 @@ fn lanes_chunk<'a, const ROUND: bool>(
         kind: None,
     };
     let mut job = [usize::MAX; LANES];
-    let mut scratch = Scratch::<F32x8>::new();
+    let mut scratch = Scratch::<Group>::new();
     let finish = |out: &mut Vec<(usize, Outcome)>, j: usize, o: Outcome| {
         finished.fetch_add(1, Ordering::Relaxed);
         out.push((j, o));
@@ -462,9 +467,9 @@ fn lanes_chunk<'a, const ROUND: bool>(
     // Fills lane `l` with the next run still in road contact; runs that are not go straight to
     // the scalar path. Returns whether the lane holds a run.
     let mut fill = |l: usize,
-                    p8: &mut Params<F32x8>,
-                    st8: &mut State<F32x8>,
-                    lim: &mut Limits<F32x8>,
+                    pg: &mut Params<Group>,
+                    sg: &mut State<Group>,
+                    lim: &mut Limits<Group>,
                     inp: &mut LaneInputs<'a, ROUND>,
                     job: &mut [usize; LANES],
                     out: &mut Vec<(usize, Outcome)>|
@@ -476,8 +481,8 @@ fn lanes_chunk<'a, const ROUND: bool>(
                 finish(out, r.job, o);
                 continue;
             }
-            set_lane(p8, l, &r.p);
-            set_lane(st8, l, &r.st);
+            set_lane(pg, l, &r.p);
+            set_lane(sg, l, &r.st);
             lim.base.0[l] = step_count(&r.p) as f32;
             lim.limit.0[l] = step_limit(&r.p) as f32;
             lim.hold.0[l] = hold_steps(&r.p);
@@ -493,7 +498,7 @@ fn lanes_chunk<'a, const ROUND: bool>(
     };
     let mut live = 0u32;
     for l in 0..LANES {
-        if fill(l, &mut p8, &mut st8, &mut lim, &mut inp, &mut job, out) {
+        if fill(l, &mut pg, &mut sg, &mut lim, &mut inp, &mut job, out) {
             live |= 1 << l;
         }
     }
@@ -501,19 +506,19 @@ fn lanes_chunk<'a, const ROUND: bool>(
         return;
     }
     // Empty lanes repeat a live lane's vehicle (its result is never read).
-    let pad = |p8: &mut Params<F32x8>,
-               st8: &mut State<F32x8>,
+    let pad = |pg: &mut Params<Group>,
+               sg: &mut State<Group>,
                inp: &mut LaneInputs<'a, ROUND>,
-               lim: &mut Limits<F32x8>,
+               lim: &mut Limits<Group>,
                live: u32,
                l: usize| {
         let src = live.trailing_zeros() as usize;
         let mut p = Params::<f32>::default();
-        get_lane(p8, src, &mut p);
+        get_lane(pg, src, &mut p);
         let mut s = State::<f32>::default();
-        get_lane(st8, src, &mut s);
-        set_lane(p8, l, &p);
-        set_lane(st8, l, &s);
+        get_lane(sg, src, &mut s);
+        set_lane(pg, l, &p);
+        set_lane(sg, l, &s);
         lim.base.0[l] = lim.base.0[src];
         lim.limit.0[l] = lim.limit.0[src];
         lim.hold.0[l] = lim.hold.0[src];
@@ -525,14 +530,14 @@ fn lanes_chunk<'a, const ROUND: bool>(
     };
     for l in 0..LANES {
         if live & (1 << l) == 0 {
-            pad(&mut p8, &mut st8, &mut inp, &mut lim, live, l);
+            pad(&mut pg, &mut sg, &mut inp, &mut lim, live, l);
         }
     }
     let (mut group_steps, mut live_steps, mut left) = (0u64, 0u64, 0u64);
     while live != 0 {
         group_steps += 1;
         live_steps += live.count_ones() as u64;
-        let flags = contact_lanes::step(&p8, sh, &inp, &lim, &mut st8, &mut scratch);
+        let flags = contact_lanes::step(&pg, sh, &inp, &lim, &mut sg, &mut scratch);
         let leave = flags.leave.bits() & live;
         let done = flags.done.bits() & live & !leave;
         let mut events = leave | done;
@@ -544,17 +549,17 @@ fn lanes_chunk<'a, const ROUND: bool>(
                 // The lane kept the state from before the step.
                 left += 1;
                 live_steps -= 1;
-                get_lane(&st8, l, &mut st);
+                get_lane(&sg, l, &mut st);
                 run_from(&inp.p[l], &inp.road[l], st, st.steps as usize)
             } else {
-                get_lane(&st8, l, &mut st);
+                get_lane(&sg, l, &mut st);
                 Outcome::from_state(&inp.p[l], &st)
             };
             finish(out, job[l], o);
-            if !fill(l, &mut p8, &mut st8, &mut lim, &mut inp, &mut job, out) {
+            if !fill(l, &mut pg, &mut sg, &mut lim, &mut inp, &mut job, out) {
                 live &= !(1 << l);
                 if live != 0 {
-                    pad(&mut p8, &mut st8, &mut inp, &mut lim, live, l);
+                    pad(&mut pg, &mut sg, &mut inp, &mut lim, live, l);
                 }
             }
         }
@@ -776,8 +781,9 @@ mod tests {
                 }
             }
         }
-        // The heavy-duty study's chunk at 2 ms on two threads (it was 40 + 40 + 40 + 13).
-        assert_eq!(task_lengths(133, 2), vec![40, 32, 32, 29]);
+        // A chunk of 133 runs on two threads: nine lane groups as 3 + 2 + 2 + 2 (in lanes of
+        // eight, before the spread, it had gone as 40 + 40 + 40 + 13 runs).
+        assert_eq!(task_lengths(133, 2), vec![48, 32, 32, 21]);
     }
 
     /// The lanes' road lookup is `road::interp_periodic` bit for bit, lane by lane: roads of
@@ -809,16 +815,16 @@ mod tests {
             store: &store.pairs,
             off_left: [s; LANES],
             off_right: [s; LANES],
-            n_left: F32x8::zero(),
-            n_right: F32x8::zero(),
-            dx: F32x8::one(),
-            amp: F32x8::zero(),
-            start: F32x8::zero(),
-            rate: F32x8::zero(),
-            dwell: F32x8::zero(),
+            n_left: Group::zero(),
+            n_right: Group::zero(),
+            dx: Group::one(),
+            amp: Group::zero(),
+            start: Group::zero(),
+            rate: Group::zero(),
+            dwell: Group::zero(),
             kind: None,
         };
-        // Lanes 0–5 take the three roads twice, lanes 6 and 7 stay flat.
+        // Lanes 0–5 take the three roads twice, the others stay flat.
         for l in 0..6 {
             let (view, off) = store.view(&roads, l % 3);
             inp.road[l] = view;
@@ -829,7 +835,7 @@ mod tests {
         for k in -4000..40_000 {
             // Irregular positions, nodes and far periods included.
             let base = k as f32 * 0.0371 - 60.0;
-            let x = F32x8(std::array::from_fn(|l| match l % 4 {
+            let x = F32xN(std::array::from_fn(|l| match l % 4 {
                 0 => base,
                 1 => (k as f32 * 0.1).round() * 0.1,
                 2 => base * 9.7,

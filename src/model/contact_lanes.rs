@@ -3,7 +3,7 @@
 //! time-to-rollover warning, end of run), for a vehicle in road contact that stays there for the
 //! step, over the phase-1 equations written once in [`contact::equations`]. Branches on a
 //! vehicle's state are [`Lane::select`]s, so the same source runs one vehicle in `f64` or `f32`
-//! and eight vehicles in lockstep in [`crate::model::lane::F32x8`] (`backend::cpu_simd`).
+//! and sixteen vehicles in lockstep in [`crate::model::lane::F32xN`] (`backend::cpu_simd`).
 //!
 //! Evaluated in `f64` the step is the reference's arithmetic operation for operation: tested to
 //! give the same bits as `step::step` on contact steps (the unit tests below). What it leaves out
@@ -21,7 +21,7 @@ use crate::model::state::{State, N_DYN};
 
 /// Per-vehicle inputs that are lookups, not arithmetic: the road under a tire
 /// ([`RoadLookup`]) and the driver's steering-wheel angle (one lane at a time for
-/// [`crate::model::lane::F32x8`]).
+/// [`crate::model::lane::F32xN`]).
 pub trait Inputs<L: Lane>: RoadLookup<L> {
     /// Steering-wheel angle at time `t` with fishhook stage `stage` and reversal time `t_rev`.
     fn swa(&self, t: L, stage: L, t_rev: L) -> L;

@@ -1,6 +1,6 @@
-//! Branch-free `f32` elementary functions for the lockstep lanes (`model::lane::F32x8`): every
-//! function is straight-line arithmetic, bit operations and selects, so a loop of eight calls
-//! becomes vector code (`std`'s functions are library calls, one lane at a time).
+//! Branch-free `f32` elementary functions for the lockstep lanes (`model::lane::F32xN`): every
+//! function is straight-line arithmetic, bit operations and selects, so a loop of calls over
+//! the lanes becomes vector code (`std`'s functions are library calls, one lane at a time).
 //!
 //! Range reduction and polynomials are those of Moshier's Cephes single-precision library
 //! (`sinf`, `cosf`, `atanf`, `expf`, `logf`; S. L. Moshier, *Methods and Programs for
@@ -23,7 +23,7 @@
 //!
 //! [`powf_normal`] is [`powf`] without its special cases (the same bits over its domain, NaN
 //! outside): the lanes' `powf` evaluates it and takes [`powf`] only for a call in which a lane
-//! falls outside (`lane::F32x8::powf`).
+//! falls outside (`lane::F32xN::powf`).
 //!
 //! (`f32`'s own rounding is 6·10⁻⁸ relative.) Outside the ranges: `sin_cos` loses accuracy as
 //! \|x\| grows (the three-part π/2 reduction), `exp` saturates to 0 below −87.3 and to ∞ above
@@ -216,8 +216,8 @@ pub fn powf(x: f32, y: f32) -> f32 {
 /// not fire there, `y = 0` gives `e⁰ = 1` exactly, and `p·2ⁿ` in one multiplication rounds the
 /// same exact product as `exp`'s `p·2^(n/2)·2^(n − n/2)` (its first product is exact) — in fewer
 /// operations. For every other input (zero, subnormal, infinite or NaN `x`, NaN `y`, a result
-/// beyond f32's normal range) it returns NaN, and the caller takes [`powf`] (`lane::F32x8::powf`:
-/// one test for the eight lanes).
+/// beyond f32's normal range) it returns NaN, and the caller takes [`powf`] (`lane::F32xN::powf`:
+/// one test for all the lanes).
 #[inline(always)]
 pub fn powf_normal(x: f32, y: f32) -> f32 {
     let t = y * ln_normal(x);

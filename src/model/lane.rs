@@ -2,24 +2,29 @@
 //! written once (`model::contact::equations`, with the tire, suspension and controller functions
 //! they call, and the lane step of `model::contact_lanes`) and evaluated both as plain scalars
 //! (every [`Real`]: `f64`, `f32`, the bench's counting type; every lane one vehicle, comparisons
-//! are `bool`) and as [`F32x8`], eight vehicles in one AVX2 register, where a comparison is a
-//! per-lane mask and a branch is a [`Lane::select`].
+//! are `bool`) and as [`F32xN`], `N` vehicles side by side, where a comparison is a per-lane mask
+//! and a branch is a [`Lane::select`].
 //!
 //! The scalar implementation (one for every [`Real`]) calls `std`'s functions (so an `f64`
-//! evaluation is the reference's arithmetic); [`F32x8`] uses the branch-free polynomial approximations of [`crate::model::fastmath`],
-//! whose maximum errors are stated there and tested against `std`.
+//! evaluation is the reference's arithmetic); [`F32xN`] uses the branch-free polynomial
+//! approximations of [`crate::model::fastmath`], whose maximum errors are stated there and tested
+//! against `std`.
 //!
-//! [`F32x8`] is eight `f32` in a 32-byte aligned array whose every operation is a loop over the
-//! eight lanes, written so that LLVM turns each into one vector instruction. It is not `wide::f32x8`
-//! on purpose: `wide` chooses its instruction set when it is compiled (`cfg(target_feature)`), so a
-//! binary built for baseline x86-64 would only ever use two SSE halves. Plain lane loops, compiled
-//! once inside a `#[target_feature(enable = "avx2,fma")]` function and once without it
-//! (`backend::cpu_simd`), give AVX2 where the CPU has it and the same binary still runs on a CPU
-//! that has not. Neither contracts `a·b + c` into an FMA on its own (Rust never does); the fused
-//! operations are the explicit [`Lane::madd`]s, which [`F32x8`] evaluates as `f32::mul_add` per
-//! lane: one `vfmadd…ps` in the AVX2 loop, a call of libm's correctly rounded `fmaf` per lane in the
-//! baseline loop — the same bits, so both loops still agree bit for bit (a scalar `madd` is the
-//! unfused `a·b + c`: the scalar paths keep the reference's arithmetic).
+//! [`F32xN`] is `N` `f32` in a 32-byte aligned array whose every operation is a loop over the
+//! lanes, written so that LLVM turns each into `N / 8` AVX2 instructions ([`F32x8`]: one
+//! register; the CPU backend's [`F32x16`]: two, independent, which is what the lane step gains
+//! from — its time is its dependent chains', and a second chain beside each keeps the pipelines
+//! busy). Every lane's arithmetic is the same whatever `N`: the lane count changes no bits. It is
+//! not `wide::f32x8` on purpose: `wide` chooses its instruction set when it is compiled
+//! (`cfg(target_feature)`), so a binary built for baseline x86-64 would only ever use SSE halves.
+//! Plain lane loops, compiled once inside a `#[target_feature(enable = "avx2,fma")]` function and
+//! once without it (`backend::cpu_simd`), give AVX2 where the CPU has it and the same binary still
+//! runs on a CPU that has not. Neither contracts `a·b + c` into an FMA on its own (Rust never
+//! does); the fused operations are the explicit [`Lane::madd`]s, which [`F32xN`] evaluates as
+//! `f32::mul_add` per lane: one `vfmadd…ps` per register in the AVX2 loop, a call of libm's
+//! correctly rounded `fmaf` per lane in the baseline loop — the same bits, so both loops still
+//! agree bit for bit (a scalar `madd` is the unfused `a·b + c`: the scalar paths keep the
+//! reference's arithmetic).
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
@@ -224,53 +229,72 @@ impl<T: Real> Lane for T {
     }
 }
 
-/// Eight `f32` lanes (one AVX2 register).
+/// `N` `f32` lanes: `N / 8` AVX2 registers, whose operations LLVM emits side by side.
 #[repr(C, align(32))]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct F32x8(pub [f32; 8]);
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct F32xN<const N: usize>(pub [f32; N]);
 
-/// Eight lane masks: all bits set (true) or clear (false) per lane.
+/// `N` lane masks: all bits set (true) or clear (false) per lane (`N` ≤ 32).
 #[repr(C, align(32))]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct M32x8(pub [u32; 8]);
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct M32xN<const N: usize>(pub [u32; N]);
 
-impl F32x8 {
-    #[inline(always)]
-    pub fn splat(x: f32) -> Self {
-        F32x8([x; 8])
-    }
-    #[inline(always)]
-    fn map(self, f: impl Fn(f32) -> f32) -> Self {
-        let mut r = [0.0; 8];
-        for i in 0..8 {
-            r[i] = f(self.0[i]);
-        }
-        F32x8(r)
-    }
-    #[inline(always)]
-    fn zip(self, o: Self, f: impl Fn(f32, f32) -> f32) -> Self {
-        let mut r = [0.0; 8];
-        for i in 0..8 {
-            r[i] = f(self.0[i], o.0[i]);
-        }
-        F32x8(r)
-    }
-    #[inline(always)]
-    fn cmp(self, o: Self, f: impl Fn(f32, f32) -> bool) -> M32x8 {
-        let mut r = [0u32; 8];
-        for i in 0..8 {
-            r[i] = if f(self.0[i], o.0[i]) { !0 } else { 0 };
-        }
-        M32x8(r)
+/// Eight `f32` lanes: one AVX2 register.
+pub type F32x8 = F32xN<8>;
+/// Sixteen `f32` lanes: two AVX2 registers, two independent chains of every operation.
+pub type F32x16 = F32xN<16>;
+/// The masks of [`F32x8`].
+pub type M32x8 = M32xN<8>;
+
+impl<const N: usize> Default for F32xN<N> {
+    fn default() -> Self {
+        F32xN([0.0; N])
     }
 }
 
-impl M32x8 {
+impl<const N: usize> Default for M32xN<N> {
+    fn default() -> Self {
+        M32xN([0; N])
+    }
+}
+
+impl<const N: usize> F32xN<N> {
+    #[inline(always)]
+    pub fn splat(x: f32) -> Self {
+        F32xN([x; N])
+    }
+    #[inline(always)]
+    fn map(self, f: impl Fn(f32) -> f32) -> Self {
+        let mut r = [0.0; N];
+        for i in 0..N {
+            r[i] = f(self.0[i]);
+        }
+        F32xN(r)
+    }
+    #[inline(always)]
+    fn zip(self, o: Self, f: impl Fn(f32, f32) -> f32) -> Self {
+        let mut r = [0.0; N];
+        for i in 0..N {
+            r[i] = f(self.0[i], o.0[i]);
+        }
+        F32xN(r)
+    }
+    #[inline(always)]
+    fn cmp(self, o: Self, f: impl Fn(f32, f32) -> bool) -> M32xN<N> {
+        let mut r = [0u32; N];
+        for i in 0..N {
+            r[i] = if f(self.0[i], o.0[i]) { !0 } else { 0 };
+        }
+        M32xN(r)
+    }
+}
+
+impl<const N: usize> M32xN<N> {
     /// Bit `i` set when lane `i` is.
     #[inline(always)]
     pub fn bits(self) -> u32 {
         let mut b = 0;
-        for i in 0..8 {
+        for i in 0..N {
             b |= (self.0[i] & 1) << i;
         }
         b
@@ -284,10 +308,10 @@ impl M32x8 {
 
 macro_rules! binop {
     ($tr:ident, $f:ident, $op:tt) => {
-        impl $tr for F32x8 {
-            type Output = F32x8;
+        impl<const N: usize> $tr for F32xN<N> {
+            type Output = Self;
             #[inline(always)]
-            fn $f(self, o: F32x8) -> F32x8 {
+            fn $f(self, o: Self) -> Self {
                 self.zip(o, |a, b| a $op b)
             }
         }
@@ -298,25 +322,25 @@ binop!(Sub, sub, -);
 binop!(Mul, mul, *);
 binop!(Div, div, /);
 
-impl Neg for F32x8 {
-    type Output = F32x8;
+impl<const N: usize> Neg for F32xN<N> {
+    type Output = Self;
     #[inline(always)]
-    fn neg(self) -> F32x8 {
+    fn neg(self) -> Self {
         self.map(|a| -a)
     }
 }
 
 macro_rules! maskop {
     ($tr:ident, $f:ident, $op:tt) => {
-        impl $tr for M32x8 {
-            type Output = M32x8;
+        impl<const N: usize> $tr for M32xN<N> {
+            type Output = M32xN<N>;
             #[inline(always)]
-            fn $f(self, o: M32x8) -> M32x8 {
-                let mut r = [0u32; 8];
-                for i in 0..8 {
+            fn $f(self, o: M32xN<N>) -> M32xN<N> {
+                let mut r = [0u32; N];
+                for i in 0..N {
                     r[i] = self.0[i] $op o.0[i];
                 }
-                M32x8(r)
+                M32xN(r)
             }
         }
     };
@@ -324,72 +348,72 @@ macro_rules! maskop {
 maskop!(BitAnd, bitand, &);
 maskop!(BitOr, bitor, |);
 
-impl Not for M32x8 {
-    type Output = M32x8;
+impl<const N: usize> Not for M32xN<N> {
+    type Output = M32xN<N>;
     #[inline(always)]
-    fn not(self) -> M32x8 {
-        let mut r = [0u32; 8];
-        for i in 0..8 {
+    fn not(self) -> M32xN<N> {
+        let mut r = [0u32; N];
+        for i in 0..N {
             r[i] = !self.0[i];
         }
-        M32x8(r)
+        M32xN(r)
     }
 }
 
-impl Lane for F32x8 {
-    type Mask = M32x8;
-    const LANES: usize = 8;
+impl<const N: usize> Lane for F32xN<N> {
+    type Mask = M32xN<N>;
+    const LANES: usize = N;
     #[inline(always)]
     fn c(x: f64) -> Self {
-        F32x8::splat(x as f32)
+        Self::splat(x as f32)
     }
     #[inline(always)]
-    fn lt(self, o: Self) -> M32x8 {
+    fn lt(self, o: Self) -> M32xN<N> {
         self.cmp(o, |a, b| a < b)
     }
     #[inline(always)]
-    fn le(self, o: Self) -> M32x8 {
+    fn le(self, o: Self) -> M32xN<N> {
         self.cmp(o, |a, b| a <= b)
     }
     #[inline(always)]
-    fn gt(self, o: Self) -> M32x8 {
+    fn gt(self, o: Self) -> M32xN<N> {
         self.cmp(o, |a, b| a > b)
     }
     #[inline(always)]
-    fn ge(self, o: Self) -> M32x8 {
+    fn ge(self, o: Self) -> M32xN<N> {
         self.cmp(o, |a, b| a >= b)
     }
     #[inline(always)]
-    fn eq(self, o: Self) -> M32x8 {
+    fn eq(self, o: Self) -> M32xN<N> {
         self.cmp(o, |a, b| a == b)
     }
     #[inline(always)]
-    fn select(m: M32x8, a: Self, b: Self) -> Self {
-        let mut r = [0.0; 8];
-        for i in 0..8 {
+    fn select(m: M32xN<N>, a: Self, b: Self) -> Self {
+        let mut r = [0.0; N];
+        for i in 0..N {
             r[i] = f32::from_bits((m.0[i] & a.0[i].to_bits()) | (!m.0[i] & b.0[i].to_bits()));
         }
-        F32x8(r)
+        F32xN(r)
     }
     #[inline(always)]
-    fn any(m: M32x8) -> bool {
+    fn any(m: M32xN<N>) -> bool {
         let mut o = 0;
-        for i in 0..8 {
+        for i in 0..N {
             o |= m.0[i];
         }
         o != 0
     }
     #[inline(always)]
-    fn all(m: M32x8) -> bool {
+    fn all(m: M32xN<N>) -> bool {
         let mut a = !0u32;
-        for i in 0..8 {
+        for i in 0..N {
             a &= m.0[i];
         }
         a != 0
     }
     #[inline(always)]
-    fn mask(b: bool) -> M32x8 {
-        M32x8([if b { !0 } else { 0 }; 8])
+    fn mask(b: bool) -> M32xN<N> {
+        M32xN([if b { !0 } else { 0 }; N])
     }
     #[inline(always)]
     fn abs(self) -> Self {
@@ -412,16 +436,16 @@ impl Lane for F32x8 {
         self.map(fastmath::signum)
     }
     #[inline(always)]
-    fn is_finite(self) -> M32x8 {
-        let mut r = [0u32; 8];
-        for i in 0..8 {
+    fn is_finite(self) -> M32xN<N> {
+        let mut r = [0u32; N];
+        for i in 0..N {
             r[i] = if (self.0[i].to_bits() & 0x7f80_0000) != 0x7f80_0000 {
                 !0
             } else {
                 0
             };
         }
-        M32x8(r)
+        M32xN(r)
     }
     #[inline(always)]
     fn sin(self) -> Self {
@@ -433,14 +457,14 @@ impl Lane for F32x8 {
     }
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
-        let mut s = [0.0; 8];
-        let mut c = [0.0; 8];
-        for i in 0..8 {
+        let mut s = [0.0; N];
+        let mut c = [0.0; N];
+        for i in 0..N {
             let (a, b) = fastmath::sin_cos(self.0[i]);
             s[i] = a;
             c[i] = b;
         }
-        (F32x8(s), F32x8(c))
+        (F32xN(s), F32xN(c))
     }
     #[inline(always)]
     fn tan(self) -> Self {
@@ -466,9 +490,9 @@ impl Lane for F32x8 {
     #[inline(always)]
     fn powf(self, e: Self) -> Self {
         // `fastmath::powf`'s bits: its common case without the special cases' selects, and the
-        // whole function for the eight lanes in the rare call where a lane needs them.
+        // whole function for all the lanes in the rare call where a lane needs them.
         let r = self.zip(e, fastmath::powf_normal);
-        if F32x8::any(r.ne(r)) {
+        if Self::any(r.ne(r)) {
             powf_lanes_cold(self, e)
         } else {
             r
@@ -476,19 +500,19 @@ impl Lane for F32x8 {
     }
     #[inline(always)]
     fn madd(self, b: Self, c: Self) -> Self {
-        let mut r = [0.0; 8];
-        for i in 0..8 {
+        let mut r = [0.0; N];
+        for i in 0..N {
             r[i] = self.0[i].mul_add(b.0[i], c.0[i]);
         }
-        F32x8(r)
+        F32xN(r)
     }
 }
 
-/// [`fastmath::powf`] in every lane, out of line: the rare call of [`F32x8::powf`] in which a lane
+/// [`fastmath::powf`] in every lane, out of line: the rare call of [`F32xN::powf`] in which a lane
 /// needs its special cases (inline, its code cost the lane loop registers on every call).
 #[cold]
 #[inline(never)]
-fn powf_lanes_cold(x: F32x8, y: F32x8) -> F32x8 {
+fn powf_lanes_cold<const N: usize>(x: F32xN<N>, y: F32xN<N>) -> F32xN<N> {
     x.zip(y, fastmath::powf)
 }
 
@@ -498,7 +522,7 @@ mod tests {
 
     #[test]
     fn masks_and_select_pick_per_lane() {
-        let a = F32x8([0.0, 1.0, 2.0, 3.0, -1.0, f32::NAN, 5.0, -0.0]);
+        let a = F32xN([0.0, 1.0, 2.0, 3.0, -1.0, f32::NAN, 5.0, -0.0]);
         let b = F32x8::splat(1.0);
         let m = a.lt(b);
         assert_eq!(m.bits(), 0b1001_0001);
@@ -559,8 +583,8 @@ mod tests {
         for &x in &xs {
             for &y in &ys {
                 // The case in lane 3, ordinary lanes around it (the slow path for all then).
-                let xv = F32x8([1.2, 0.8, 2.0, x, 1.1, 0.5, 3.0, 1.0]);
-                let yv = F32x8([1.35, 1.35, 0.0, y, 2.0, 1.3, 1.4, 1.35]);
+                let xv = F32xN([1.2, 0.8, 2.0, x, 1.1, 0.5, 3.0, 1.0]);
+                let yv = F32xN([1.35, 1.35, 0.0, y, 2.0, 1.3, 1.4, 1.35]);
                 let r = xv.powf(yv);
                 for l in 0..8 {
                     let want = fastmath::powf(xv.0[l], yv.0[l]);
@@ -585,7 +609,8 @@ mod tests {
             }
         }
         assert_eq!(checked, xs.len() * ys.len() * 8);
-        // Dense: every lane on the fast path, against fastmath::powf lane by lane.
+        // Dense: every lane on the fast path, against fastmath::powf lane by lane, in the CPU
+        // backend's sixteen lanes.
         let mut u = 0x2545_f491_4f6c_dd1du64;
         let mut next = || {
             u ^= u << 13;
@@ -594,12 +619,12 @@ mod tests {
             (u >> 11) as f64 / (1u64 << 53) as f64
         };
         for _ in 0..100_000 {
-            let x = F32x8(std::array::from_fn(|_| {
+            let x = F32xN::<16>(std::array::from_fn(|_| {
                 (next() * 60.0 - 30.0).exp2() as f32
             }));
-            let y = F32x8(std::array::from_fn(|_| (next() * 4.0) as f32));
+            let y = F32xN::<16>(std::array::from_fn(|_| (next() * 4.0) as f32));
             let r = x.powf(y);
-            for l in 0..8 {
+            for l in 0..16 {
                 assert_eq!(
                     r.0[l].to_bits(),
                     fastmath::powf(x.0[l], y.0[l]).to_bits(),
