@@ -144,20 +144,45 @@ pub fn tire_forces<L: lane::Lane>(
     gamma: L,
     fx_w: L,
 ) -> (L, L) {
+    let (fx, fy, _) = tire_forces_and_rising::<L, false>(p, j, n_t, fz, alpha, gamma, fx_w);
+    (fx, fy)
+}
+
+/// [`tire_forces`] and, with `RISING`, whether one tire's slip lies on the rising branch of its
+/// side-slip curve at this load (`tire::lateral_rising` at `(fz / n_t, j·α, j·γ)`, the road's
+/// friction) — read from the force's own evaluation of the curve (the lifted pivot's adhesion
+/// test). Without `RISING` the mask is every lane's `true` and costs nothing.
+#[inline(always)]
+pub fn tire_forces_and_rising<L: lane::Lane, const RISING: bool>(
+    p: &Params<L>,
+    j: L,
+    n_t: L,
+    fz: L,
+    alpha: L,
+    gamma: L,
+    fx_w: L,
+) -> (L, L, L::Mask) {
     let z = L::zero();
     let unloaded = fz.le(z);
-    // The shortcuts are for one vehicle (the lifted phase has unloaded tires): in lanes they would
-    // split the lane loop for a case that almost never holds for all eight.
-    if L::LANES == 1 && L::all(unloaded) {
-        return (z, z);
-    }
     let fz1 = fz / n_t;
     let mu = p.road_friction_scale;
-    let fy = j * n_t * tire::lateral_force_pure(&p.tire, fz1, j * alpha, j * gamma, mu);
+    // The shortcuts are for one vehicle (the lifted phase has unloaded tires): in lanes they would
+    // split the lane loop for a case that almost never holds for all the lanes.
+    if L::LANES == 1 && L::all(unloaded) {
+        let rising = if RISING {
+            tire::lateral_force_pure_rising(&p.tire, fz1, j * alpha, j * gamma, mu).1
+        } else {
+            L::mask(true)
+        };
+        return (z, z, rising);
+    }
+    let (fy1, rising) = tire::lateral_force_pure_rising(&p.tire, fz1, j * alpha, j * gamma, mu);
+    let rising = if RISING { rising } else { L::mask(true) };
+    let fy = j * n_t * fy1;
     let fx_max = n_t * longitudinal_peak(&p.tire, fz1, mu);
     let no_peak = fx_max.le(z);
     if L::LANES == 1 && L::all(no_peak) {
-        return (z, L::select(unloaded, z, fy * z));
+        return (z, L::select(unloaded, z, fy * z), rising);
     }
     let fx = fx_w.max(-fx_max).min(fx_max);
     let ratio = fx / fx_max;
@@ -165,6 +190,7 @@ pub fn tire_forces<L: lane::Lane>(
     (
         L::select(unloaded | no_peak, z, fx),
         L::select(unloaded, z, L::select(no_peak, fy * z, fy * scale)),
+        rising,
     )
 }
 

@@ -7,8 +7,8 @@
 //!
 //! Evaluated in `f64` the step is the reference's arithmetic operation for operation: tested to
 //! give the same bits as `step::step` on contact steps (the unit tests below). What it leaves out
-//! is never silently wrong: a step in which any tire carries no load (a possible lift-off, whose
-//! rules are the scalar path's), a fixed rollover angle reached, a non-finite or diverged state, is
+//! is never silently wrong: a step in which every tire of one side carries no load (a possible
+//! lift-off, whose rules are the scalar path's), a fixed rollover angle reached, a non-finite or diverged state, is
 //! reported in [`StepFlags::leave`], the lane's state is left as it was before that step, and the
 //! vehicle continues on the scalar path from there. A run with a curb takes the scalar path.
 
@@ -214,6 +214,7 @@ pub fn step<L: Lane, I: Inputs<L>>(
     let half = L::c(0.5);
     let mut leave = L::mask(false);
     let (mut swa0, mut ay0, mut ltr0, mut margin) = (z, z, z, z);
+    let mut lift_off_t = st.lift_off_t;
     let mut fz0 = [z; 2 * MAX_AXLES];
     for s in 0..4 {
         let ts = match s {
@@ -237,9 +238,19 @@ pub fn step<L: Lane, I: Inputs<L>>(
         if s == 0 {
             // The recording evaluation (`step::evaluate` with `record`), and the switches of
             // `step::switch_phase` that this path leaves to the scalar one.
-            for f in &w.aux.fz[..2 * n] {
-                leave = leave | f.le(z);
+            // A side of which every tire carries no load may be off the road: `switch_phase`
+            // judges it (with the tires' deflections) on the scalar path. A lone unloaded tire
+            // stays in road contact, here as there; its run's lift-off time is recorded.
+            let (mut left_off, mut right_off) = (L::mask(true), L::mask(true));
+            let mut any_off = L::mask(false);
+            for i in 0..n {
+                let (l, r) = (w.aux.fz[2 * i].le(z), w.aux.fz[2 * i + 1].le(z));
+                left_off = left_off & l;
+                right_off = right_off & r;
+                any_off = any_off | l | r;
             }
+            leave = leave | left_off | right_off;
+            lift_off_t = L::select(st.lift_off_t.lt(z) & any_off, t, st.lift_off_t);
             let fixed = p.rollover_angle_rad.gt(z);
             leave = leave | (fixed & st.y[PHI].abs().ge(p.rollover_angle_rad));
             swa0 = swa;
@@ -324,6 +335,7 @@ pub fn step<L: Lane, I: Inputs<L>>(
     keep(&mut st.t, t_new);
     keep(&mut st.calm_steps, calm_steps);
     keep(&mut st.ttr_warning_t, ttr_warning_t);
+    keep(&mut st.lift_off_t, lift_off_t);
     StepFlags { leave, done }
 }
 
@@ -429,7 +441,7 @@ mod tests {
 
     /// In f64, the lane step is the reference's step bit for bit, for every contact step up to the
     /// first one it hands to the scalar path (a rough road, a steered middle axle, a gas spring,
-    /// the travel limit, the fishhook reversal and the PID all on the way).
+    /// the travel limit, the fishhook reversal, the PID and tires unloaded on the way).
     #[test]
     fn f64_lane_step_is_the_reference_step_bit_for_bit() {
         let p = car();
@@ -456,7 +468,7 @@ mod tests {
                 hold: crate::model::run::hold_steps(&p),
             };
             let mut st = crate::model::step::initial_state_on_road(&p, &road);
-            let (mut steps, mut left_lanes) = (0, 0);
+            let (mut steps, mut left_lanes, mut partial) = (0, 0, 0);
             let mut over_limit = false;
             loop {
                 let mut reference = st;
@@ -499,15 +511,27 @@ mod tests {
                         (bot - top).abs() > a.travel_limit_m
                     })
                 });
+                let n = p.axle_count();
+                partial += usize::from(lane.fz[..2 * n].iter().any(|f| *f <= 0.0));
                 st = lane;
                 steps += 1;
                 if flags.done {
                     break;
                 }
             }
-            eprintln!("rough {rough}: {steps} lane steps equal, {left_lanes} on the scalar path");
-            // (This light test car hops on the rough road: many steps have a tire unloaded and go
-            // to the scalar path; the steps that stay are compared.)
+            eprintln!(
+                "rough {rough}: {steps} lane steps equal ({partial} with a tire unloaded), \
+                 {left_lanes} on the scalar path"
+            );
+            // (This light test car hops on the rough road: many steps have a tire unloaded — they
+            // stay in the lane, lift-off time included — and some a whole side, which go to the
+            // scalar path; the steps that stay are compared.)
+            if rough {
+                assert!(
+                    partial > 0 && st.lift_off_t >= 0.0,
+                    "no lane step with a tire unloaded was compared"
+                );
+            }
             assert!(
                 steps > 300,
                 "rough {rough}: only {steps} lane steps compared ({left_lanes} left)"

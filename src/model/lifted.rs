@@ -17,13 +17,14 @@
 //! boundary of eq. 24 ([`crate::model::boundary`]); with P held (`a_P = 0`) it becomes
 //! `(Θ + M r²) α̈ = M g r sin α − M a_y r cos α`, the no-slip limit.
 
-use crate::model::contact::{lankarani_nikravesh, lateral_capacity, tire_forces, SLIP_SPEED_MIN};
+use crate::model::contact::{
+    lankarani_nikravesh, lateral_capacity, tire_forces_and_rising, SLIP_SPEED_MIN,
+};
 use crate::model::maneuver;
 use crate::model::params::Params;
 use crate::model::state::slot::phiu;
 use crate::model::state::slot::*;
 use crate::model::state::State;
-use crate::model::tire;
 use crate::model::Real;
 
 /// Outputs of one lifted-phase evaluation.
@@ -47,31 +48,41 @@ pub struct LiftedAux<R> {
     pub painleve: R,
 }
 
-/// Tire forces of the loaded side at pivot load `normal`: (ΣF_x, ΣF_y, M_z, capacity, adhesion),
-/// with the per-axle loads written to `fz_axle`. `adhesion` is 1 when every tire's slip lies on the
-/// rising branch of its Magic-Formula curve (|F_y| grows with |α|, before the peak: the contact
-/// patch mostly adheres; [`tire::lateral_rising`]), else 0.
+/// The loaded side's per-axle slip kinematics, which do not depend on the pivot load: taken once
+/// per evaluation for the two or three loads [`outer_tires`] is called at.
+#[derive(Clone, Copy)]
+struct OuterKinematics<R> {
+    /// Sine and cosine of the axle's steer angle.
+    sd: [R; crate::model::params::MAX_AXLES],
+    cd: [R; crate::model::params::MAX_AXLES],
+    /// Longitudinal wheel-frame speed, m/s.
+    vxw: [R; crate::model::params::MAX_AXLES],
+    /// Slip angle, rad.
+    alpha: [R; crate::model::params::MAX_AXLES],
+    /// Camber of the loaded tires (the body's roll relative to the road), rad.
+    gamma: [R; crate::model::params::MAX_AXLES],
+}
+
 #[inline]
-#[allow(clippy::too_many_arguments)]
-fn outer_tires<R: Real>(
+fn outer_kinematics<R: Real>(
     p: &Params<R>,
     st: &State<R>,
     y: &[R; N_DYN],
     delta1: R,
-    fdrive: R,
-    normal: R,
-    fz_axle: &mut [R; crate::model::params::MAX_AXLES],
-) -> (R, R, R, R, R) {
+) -> OuterKinematics<R> {
     let s = st.pivot_side;
     let j = -s; // the side that carries the load: right (j = −1) when s = +1
     let (u, vp, yaw) = (y[U], y[V], y[R]);
-    let nn = normal.max(R::zero());
-    let (mut fx_sum, mut fy_sum, mut mz, mut cap) = (R::zero(), R::zero(), R::zero(), R::zero());
-    let mut adhesion = R::one();
+    let z = [R::zero(); crate::model::params::MAX_AXLES];
+    let mut k = OuterKinematics {
+        sd: z,
+        cd: z,
+        vxw: z,
+        alpha: z,
+        gamma: z,
+    };
     for i in 0..p.axle_count() {
         let a = &p.axles[i];
-        let fz = nn * axle_share(p, i);
-        fz_axle[i] = fz;
         let steer = if a.ackermann_ratio != R::zero() {
             maneuver::axle_steer(a.ackermann_ratio, delta1)
         } else {
@@ -83,15 +94,51 @@ fn outer_tires<R: Real>(
         let vy = vp + a.x_m * yaw;
         let vxw = vx * cd + vy * sd;
         let vyw = -vx * sd + vy * cd;
-        let alpha = vyw.atan2(vxw.abs().max(R::c(SLIP_SPEED_MIN)));
-        let roll_res = p.rolling_resistance * fz * vxw.signum();
+        k.sd[i] = sd;
+        k.cd[i] = cd;
+        k.vxw[i] = vxw;
+        k.alpha[i] = vyw.atan2(vxw.abs().max(R::c(SLIP_SPEED_MIN)));
+        k.gamma[i] = y[phiu(i)] + s * (st.pivot_alpha_touch - al_of(y));
+    }
+    k
+}
+
+/// Tire forces of the loaded side at pivot load `normal`: (ΣF_x, ΣF_y, M_z, capacity, adhesion),
+/// with the per-axle loads written to `fz_axle`. `adhesion` is 1 when every tire's slip lies on the
+/// rising branch of its Magic-Formula curve (|F_y| grows with |α|, before the peak: the contact
+/// patch mostly adheres; [`crate::model::tire::lateral_rising`], read from the force's own curve), else 0.
+#[inline]
+fn outer_tires<R: Real>(
+    p: &Params<R>,
+    st: &State<R>,
+    kin: &OuterKinematics<R>,
+    fdrive: R,
+    normal: R,
+    fz_axle: &mut [R; crate::model::params::MAX_AXLES],
+) -> (R, R, R, R, R) {
+    let j = -st.pivot_side; // the side that carries the load
+    let nn = normal.max(R::zero());
+    let (mut fx_sum, mut fy_sum, mut mz, mut cap) = (R::zero(), R::zero(), R::zero(), R::zero());
+    let mut adhesion = R::one();
+    for i in 0..p.axle_count() {
+        let a = &p.axles[i];
+        let fz = nn * axle_share(p, i);
+        fz_axle[i] = fz;
+        let (sd, cd) = (kin.sd[i], kin.cd[i]);
+        let t = a.half_track_m;
+        let roll_res = p.rolling_resistance * fz * kin.vxw[i].signum();
         let fxw_cmd = R::c(0.5) * a.drive_share * fdrive - roll_res;
-        // Camber of the loaded tires: the body's roll relative to the road.
-        let gamma = y[phiu(i)] + s * (st.pivot_alpha_touch - al_of(y));
-        let (fxw, fyw) = tire_forces(p, j, a.tires_per_side, fz, alpha, gamma, fxw_cmd);
+        let (fxw, fyw, rising) = tire_forces_and_rising::<R, true>(
+            p,
+            j,
+            a.tires_per_side,
+            fz,
+            kin.alpha[i],
+            kin.gamma[i],
+            fxw_cmd,
+        );
         cap = cap + lateral_capacity(p, a.tires_per_side, fz, fxw_cmd);
-        let fz1 = fz / a.tires_per_side;
-        if !tire::lateral_rising(&p.tire, fz1, j * alpha, j * gamma, p.road_friction_scale) {
+        if !rising {
             adhesion = R::zero();
         }
         let fx = fxw * cd - fyw * sd;
@@ -160,8 +207,8 @@ pub fn derivs<R: Real>(
     let add_h = (m * g * rr * sa - s * m * a_p * rr * ca + s * hc_fc) / (theta + m * rr * rr);
     let n_h = m * (g - rr * sa * add_h - rr * ca * om2);
     let f_h = m * (a_p + s * (rr * ca * add_h - rr * sa * om2)) - fc;
-    let (fx_h, fy_h, mz_h, cap_h, adh_h) =
-        outer_tires(p, st, y, delta1, fdrive, n_h, &mut aux.fz_axle);
+    let kin = outer_kinematics(p, st, y, delta1);
+    let (fx_h, fy_h, mz_h, cap_h, adh_h) = outer_tires(p, st, &kin, fdrive, n_h, &mut aux.fz_axle);
 
     // Slide: F = Magic-Formula force, N from (3.3)+(3.5) with F linear in N to first order
     // (F = k N at the hinge's load), then the tires once more at that load.
@@ -172,7 +219,7 @@ pub fn derivs<R: Real>(
     let fy0 = if n_h > R::zero() {
         fy_h
     } else {
-        outer_tires(p, st, y, delta1, fdrive, n_ref, &mut aux.fz_axle).1
+        outer_tires(p, st, &kin, fdrive, n_ref, &mut aux.fz_axle).1
     };
     let lin = R::one() - m * rr * rr * sa * ca * (s * fy0 / n_ref) / den;
     let consistent = lin > R::zero();
@@ -183,7 +230,7 @@ pub fn derivs<R: Real>(
     if consistent {
         let n_s = (b - m * rr * sa * a0 / den) / lin;
         let mut fz_s = aux.fz_axle;
-        let (fx1, fy1, mz1, cap1, _) = outer_tires(p, st, y, delta1, fdrive, n_s, &mut fz_s);
+        let (fx1, fy1, mz1, cap1, _) = outer_tires(p, st, &kin, fdrive, n_s, &mut fz_s);
         // The hinge holds the pivot instead when the tires adhere (rising branch), their force
         // would push the pivot in the tipping direction beyond the holding force, and that
         // force lies inside the friction cone.

@@ -355,10 +355,17 @@ impl<L: lane::Lane> Curve<L> {
     /// The curve without its vertical shift, at the already shifted slip `x`.
     #[inline(always)]
     fn shape(&self, x: L) -> L {
+        self.d * self.angle(x).sin()
+    }
+
+    /// The argument of the sine, `C·atan(B·x − E(x)·(B·x − atan(B·x)))`, at the shifted slip `x`:
+    /// before the curve's peak while its magnitude is below π/2.
+    #[inline(always)]
+    fn angle(&self, x: L) -> L {
         // `Lane::madd`: fused in lanes, the reference's `a·b + c` in a scalar.
         let e = (self.e0 * (-self.e1).madd(x.signum(), L::one())).min(L::one());
         let bx = self.b * x;
-        self.d * (self.c * (-e).madd(bx - bx.atan(), bx).atan()).sin()
+        self.c * (-e).madd(bx - bx.atan(), bx).atan()
     }
 }
 
@@ -530,25 +537,39 @@ pub fn lateral_force_pure<L: lane::Lane>(
     gamma: L,
     mu_scale: L,
 ) -> L {
+    lateral_force_pure_rising(c, fz, alpha, gamma, mu_scale).0
+}
+
+/// [`lateral_force_pure`] and [`lateral_rising`] from one evaluation of the curve: the force, and
+/// whether the slip lies on its rising branch — the sine's argument is both's, so the test costs
+/// a comparison (the lifted phase needs both at every load it tries).
+#[inline(always)]
+pub fn lateral_force_pure_rising<L: lane::Lane>(
+    c: &TireCoeffs<L>,
+    fz: L,
+    alpha: L,
+    gamma: L,
+    mu_scale: L,
+) -> (L, L::Mask) {
+    // The curve the force is read from: load, slip and camber limited to the file's ranges. (At
+    // the rigid tilt of a lifted vehicle an unlimited camber can drive E to its clip at 1, where
+    // the curve never peaks, and a tire sliding sideways was judged adhering.)
     let (fz_in, _, alpha, gamma) = limit_inputs(c, fz, L::zero(), alpha, gamma);
     let y = lateral_curve(c, fz_in, gamma, mu_scale);
-    let fy = y.shape(alpha + y.sh) + y.sv;
-    L::select(fz.le(L::zero()), L::zero(), fy)
+    let angle = y.angle(alpha + y.sh);
+    let fy = y.d * angle.sin() + y.sv;
+    (
+        L::select(fz.le(L::zero()), L::zero(), fy),
+        angle.abs().lt(L::c(std::f64::consts::FRAC_PI_2)),
+    )
 }
 
 /// Whether slip `alpha` lies on the rising branch of the pure side-slip curve at load `fz`
 /// (|Fy − SVy| grows with |α|): `C·|atan(φ)| < π/2` with `φ = B x − E (B x − atan B x)`,
-/// `x = α + SHy` — before the peak. Arguments as in [`lateral_force_pure`].
+/// `x = α + SHy` — before the peak. Arguments as in [`lateral_force_pure`] (the same limited
+/// inputs and curve; at any load, `fz ≤ 0` included).
 pub fn lateral_rising<R: Real>(c: &TireCoeffs<R>, fz: R, alpha: R, gamma: R, mu_scale: R) -> bool {
-    // The curve the force is read from: load, slip and camber limited to the file's ranges. (At
-    // the rigid tilt of a lifted vehicle an unlimited camber can drive E to its clip at 1, where
-    // the curve never peaks, and a tire sliding sideways was judged adhering.)
-    let (fz, _, alpha, gamma) = limit_inputs(c, fz, R::zero(), alpha, gamma);
-    let y = lateral_curve(c, fz, gamma, mu_scale);
-    let x = alpha + y.sh;
-    let e = (y.e0 * (R::one() - y.e1 * x.signum())).min(R::one());
-    let bx = y.b * x;
-    (y.c * (bx - e * (bx - bx.atan())).atan()).abs() < R::c(std::f64::consts::FRAC_PI_2)
+    lateral_force_pure_rising(c, fz, alpha, gamma, mu_scale).1
 }
 
 /// Pure longitudinal-slip force `Fx`, N (PAC2002, pure slip: α = 0).
