@@ -30,7 +30,7 @@ use crate::model::contact_lanes::{self, lane_shape, Inputs, Limits, Scratch};
 use crate::model::lane::{F32xN, Lane};
 use crate::model::maneuver;
 use crate::model::params::Params;
-use crate::model::run::{hold_steps, run_from, step_count, step_limit, Outcome};
+use crate::model::run::{hold_steps, run_from, run_until, step_count, step_limit, Outcome};
 use crate::model::state::{phase, State};
 use crate::model::step::initial_state_on_road;
 
@@ -388,6 +388,18 @@ fn floor<const ROUND: bool>(x: Group) -> Group {
     Group::select(keep, x, fl)
 }
 
+/// Whether a run the scalar path carries can go back into a lane after this step: in road
+/// contact, never rolled, no status, and no side of which every tire carried no load at the
+/// step's start (the lane would hand it straight back).
+fn back_in_contact(n_axles: usize, st: &State<f32>) -> bool {
+    let side_off = |side: usize| (0..n_axles).all(|i| st.fz[2 * i + side] <= 0.0);
+    st.phase() == phase::CONTACT
+        && st.status == 0.0
+        && st.rollover_t < 0.0
+        && !side_off(0)
+        && !side_off(1)
+}
+
 /// The `f32` words of a plain-float struct (`Params<f32>`, `State<f32>`).
 fn words<T: bytemuck::Pod>(x: &T) -> &[f32] {
     bytemuck::cast_slice(std::slice::from_ref(x))
@@ -534,6 +546,8 @@ fn lanes_chunk<'a, const ROUND: bool>(
         }
     }
     let (mut group_steps, mut live_steps, mut left) = (0u64, 0u64, 0u64);
+    // Lanes whose run has been on the scalar path (it is counted once in `left`).
+    let mut been_out = 0u32;
     while live != 0 {
         group_steps += 1;
         live_steps += live.count_ones() as u64;
@@ -546,16 +560,29 @@ fn lanes_chunk<'a, const ROUND: bool>(
             events &= events - 1;
             let mut st = State::<f32>::default();
             let o = if leave & (1 << l) != 0 {
-                // The lane kept the state from before the step.
-                left += 1;
+                // The lane kept the state from before the step: the scalar path goes on from
+                // there until the run ends or is back in road contact, where the lane takes it
+                // again.
+                left += u64::from(been_out & (1 << l) == 0);
+                been_out |= 1 << l;
                 live_steps -= 1;
                 get_lane(&sg, l, &mut st);
-                run_from(&inp.p[l], &inp.road[l], st, st.steps as usize)
+                let k0 = st.steps as usize;
+                match run_until(&inp.p[l], &inp.road[l], &mut st, k0, |s| {
+                    back_in_contact(sh.n_axles, s)
+                }) {
+                    Some(o) => o,
+                    None => {
+                        set_lane(&mut sg, l, &st);
+                        continue;
+                    }
+                }
             } else {
                 get_lane(&sg, l, &mut st);
                 Outcome::from_state(&inp.p[l], &st)
             };
             finish(out, job[l], o);
+            been_out &= !(1 << l);
             if !fill(l, &mut pg, &mut sg, &mut lim, &mut inp, &mut job, out) {
                 live &= !(1 << l);
                 if live != 0 {

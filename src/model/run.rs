@@ -247,16 +247,38 @@ pub fn run_from<R: Real>(
     mut st: State<R>,
     k0: usize,
 ) -> Outcome {
+    match run_until(p, road, &mut st, k0, |_| false) {
+        Some(o) => o,
+        None => unreachable!("a run that is never handed back ends with an outcome"),
+    }
+}
+
+/// [`run_from`]'s loop, which also hands the run back after any step at which `resume(st)` holds
+/// and the run goes on (not finished, not decided at or after `t_end`, not at its step limit):
+/// `None` then, `st` the state after that step, from which the caller continues the run exactly
+/// as this loop would have (the SIMD path takes a vehicle back into its lane once it is in road
+/// contact again). `Some(outcome)` when the run ended first.
+pub fn run_until<R: Real>(
+    p: &Params<R>,
+    road: &RoadView<R>,
+    st: &mut State<R>,
+    k0: usize,
+    resume: impl Fn(&State<R>) -> bool,
+) -> Option<Outcome> {
     let base = step_count(p);
-    for k in k0..step_limit(p) {
-        step(p, road, &mut st);
-        update_calm(p, &mut st);
-        update_ttr(p, &mut st);
-        if finished(p, &st) || (k + 1 >= base && decided(p, &st)) {
+    let limit = step_limit(p);
+    for k in k0..limit {
+        step(p, road, st);
+        update_calm(p, st);
+        update_ttr(p, st);
+        if finished(p, st) || (k + 1 >= base && decided(p, st)) {
             break;
         }
+        if k + 1 < limit && resume(st) {
+            return None;
+        }
     }
-    Outcome::from_state(p, &st)
+    Some(Outcome::from_state(p, st))
 }
 
 /// One row of a time history: every column at one instant `t_s` (the state there and the

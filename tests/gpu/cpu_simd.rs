@@ -1,4 +1,4 @@
-//! The vectorized CPU path (`backend::cpu_simd`, f32 in eight lanes with the polynomial
+//! The vectorized CPU path (`backend::cpu_simd`, f32 in sixteen lanes with the polynomial
 //! elementary functions) against the scalar f64 reference: per-run outcomes within the CPU-f32
 //! tolerances of the GPU tests (`gpu_cases::agrees`, through `agreement::compare`) and the same
 //! verdicts, on the CPU≈GPU case set and on every bundled scenario; and the same bytes whichever
@@ -89,4 +89,53 @@ fn simd_outcomes_do_not_depend_on_lane_thread_or_instruction_set() {
     } else {
         eprintln!("no AVX2 + FMA on this CPU: only the baseline lane loop was run");
     }
+}
+
+/// The hand-back the lanes use (`run::run_until`): a run handed back after every step in road
+/// contact and continued from the state it was handed back with ends with exactly `run_from`'s
+/// outcome (f64, to the bit) — on the bundled scenarios whose runs lift, take off and land
+/// (`jeep_launch`, `suv_fishhook`), so runs go back into road contact after other phases.
+#[test]
+fn handing_a_run_back_in_road_contact_changes_nothing() {
+    use rollsweep::model::contact::RoadView;
+    use rollsweep::model::run::{run_from, run_until};
+    use rollsweep::model::state::phase;
+    use rollsweep::model::step::initial_state_on_road;
+    let (mut runs, mut back_after_other_phase) = (0, 0);
+    for name in ["jeep_launch.toml", "suv_fishhook.toml"] {
+        let path = scenario_cases::files()
+            .into_iter()
+            .find(|p| p.file_name().unwrap() == name)
+            .unwrap();
+        let (batch, _) = scenario_cases::scenario_batch(&path);
+        for (j, job) in batch.jobs.iter().enumerate() {
+            let road = match job.road {
+                Some(k) => RoadView {
+                    left: &batch.roads[k].left,
+                    right: &batch.roads[k].right,
+                    dx: batch.roads[k].dx_m,
+                },
+                None => RoadView::flat(),
+            };
+            let p = &job.params;
+            let start = initial_state_on_road(p, &road);
+            let want = format!("{:?}", run_from(p, &road, start, 0));
+            let mut st = start;
+            let got = loop {
+                let k = st.steps as usize;
+                match run_until(p, &road, &mut st, k, |s| s.phase() == phase::CONTACT) {
+                    Some(o) => break o,
+                    // More than one step before the hand-back: the run was out of road
+                    // contact in between and came back.
+                    None => back_after_other_phase += usize::from(st.steps as usize > k + 1),
+                }
+            };
+            assert_eq!(format!("{got:?}"), want, "{name}: job {j}");
+            runs += 1;
+        }
+    }
+    assert!(
+        back_after_other_phase > 0,
+        "no run came back into road contact after another phase ({runs} runs)"
+    );
 }
