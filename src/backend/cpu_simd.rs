@@ -4,9 +4,11 @@
 //! the pipelines fuller; README *Vectorized CPU path* for what it bought), structure-of-arrays
 //! parameters and state, the road-contact phase — almost every step of a run — in masked
 //! lockstep (`model::contact_lanes`). A vehicle leaves its lane as soon as a step needs the
-//! scalar path (every tire of one side without load, so possibly a lift-off; a fixed rollover angle reached; a non-finite or diverged state): it goes on from the
-//! exact `f32` state before that step on the scalar `f32` path (`run::run_from`) and the lane
-//! takes the next vehicle. Runs with a curb, or starting outside road contact (an initial roll,
+//! scalar path (every tire of one side without load, so possibly a lift-off; a fixed rollover
+//! angle reached; a non-finite or diverged state): it goes on from the exact `f32` state before
+//! that step on the scalar `f32` path (`run::run_until`) until its run ends — then the lane takes
+//! the next vehicle — or it is back in road contact, never rolled, no status, no side fully
+//! unloaded, where the lane takes it again. Runs with a curb, or starting outside road contact (an initial roll,
 //! an airborne release), take the scalar `f32` path from the start.
 //!
 //! Runtime dispatch: the lane loop is compiled twice, inside a `#[target_feature(enable =
