@@ -133,7 +133,10 @@ fn bar_counts(tty: &str, total: u64) -> Vec<u64> {
 #[test]
 fn the_bar_moves_inside_a_single_chunk_and_fits_80_columns() {
     let dir = tempfile::tempdir().unwrap();
-    let text = mc_scenario().replace("t_end_s = 0.4", "t_end_s = 4.0");
+    // Runs long enough that the chunk lasts several of the bar's 200 ms ticks: at 4 s simulated
+    // the 24 runs took 0.2 s on the CPU path, one tick, and the test failed when the whole suite
+    // ran beside it (2026-12-18).
+    let text = mc_scenario().replace("t_end_s = 0.4", "t_end_s = 20.0");
     let scn = write(dir.path(), "mc.toml", &text).display().to_string();
     let out = dir.path().join("tty");
     // One chunk for all 24 runs: before, the bar stood at 0/24 until the chunk ended.
