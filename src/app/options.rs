@@ -13,7 +13,7 @@ pub enum BackendArg {
     Auto,
     Gpu,
     Cpu,
-    /// The CPU in eight f32 lanes (AVX2 where the CPU has it).
+    /// The CPU in sixteen f32 lanes (AVX2 where the CPU has it).
     CpuSimd,
 }
 

@@ -1,5 +1,5 @@
 //! Backends: where a batch of vehicle runs is integrated. The CPU backends (rayon; f64/f32 and
-//! eight f32 lanes) are always there; the GPU backend (wgpu, WGSL) is the `gpu` cargo feature.
+//! sixteen f32 lanes) are always there; the GPU backend (wgpu, WGSL) is the `gpu` cargo feature.
 
 pub mod agreement;
 pub mod cpu;

@@ -1,4 +1,4 @@
-//! Choosing a backend at run time: the CPU (f64, the reference), the CPU in eight f32 lanes, the
+//! Choosing a backend at run time: the CPU (f64, the reference), the CPU in sixteen f32 lanes, the
 //! GPU, or `auto` (the GPU where there is an adapter, else the CPU). [`select`] returns the
 //! backend and a line saying which it took and why. Built without the `gpu` feature there is no
 //! GPU: `auto` takes the CPU and says so, `gpu` is refused.
@@ -23,7 +23,7 @@ pub enum Choice {
     Gpu,
     /// The CPU in f64.
     Cpu,
-    /// The CPU in eight f32 lanes (`backend::cpu_simd`).
+    /// The CPU in sixteen f32 lanes (`backend::cpu_simd`).
     CpuSimd,
 }
 

@@ -35,7 +35,7 @@ pub enum BenchBackend {
     /// The rayon CPU path in f32 (the GPU's twin).
     #[serde(rename = "cpu-f32")]
     CpuF32,
-    /// The vectorized CPU path: f32 in eight lanes (`backend::cpu_simd`).
+    /// The vectorized CPU path: f32 in sixteen lanes (`backend::cpu_simd`).
     #[serde(rename = "cpu-simd")]
     CpuSimd,
     /// The wgpu GPU path.

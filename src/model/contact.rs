@@ -291,7 +291,7 @@ pub fn derivs<R: Real>(
 }
 
 /// The phase-1 equations, written once: evaluated in `f64` (the reference), in `f32` (the GPU's
-/// twin) and in eight `f32` lanes in lockstep (`model::contact_lanes`, `backend::cpu_simd`), where
+/// twin) and in sixteen `f32` lanes in lockstep (`model::contact_lanes`, `backend::cpu_simd`), where
 /// a branch on a vehicle's state is a [`lane::Lane::select`] and the branches on its parameters
 /// come from the [`Shape`] its lane group shares. Writes every phase-1 slot of `dy` and every field
 /// of `aux` for its axles (neither is read).
