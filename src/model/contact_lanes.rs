@@ -8,9 +8,10 @@
 //! Evaluated in `f64` the step is the reference's arithmetic operation for operation: tested to
 //! give the same bits as `step::step` on contact steps (the unit tests below). What it leaves out
 //! is never silently wrong: a step in which every tire of one side carries no load (a possible
-//! lift-off, whose rules are the scalar path's), a fixed rollover angle reached, a non-finite or diverged state, is
-//! reported in [`StepFlags::leave`], the lane's state is left as it was before that step, and the
-//! vehicle continues on the scalar path from there. A run with a curb takes the scalar path.
+//! lift-off, whose rules are the scalar path's), a fixed rollover angle reached, a non-finite or
+//! diverged state, is reported in [`StepFlags::leave`], the lane's state is left as it was before
+//! that step, and the vehicle continues on the scalar path from there (back into its lane once it
+//! is in road contact again: `backend::cpu_simd`). A run with a curb takes the scalar path.
 
 use crate::model::contact::{self, Aux, RoadLookup, Shape};
 use crate::model::lane::Lane;

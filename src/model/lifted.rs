@@ -106,7 +106,8 @@ fn outer_kinematics<R: Real>(
 /// Tire forces of the loaded side at pivot load `normal`: (ΣF_x, ΣF_y, M_z, capacity, adhesion),
 /// with the per-axle loads written to `fz_axle`. `adhesion` is 1 when every tire's slip lies on the
 /// rising branch of its Magic-Formula curve (|F_y| grows with |α|, before the peak: the contact
-/// patch mostly adheres; [`crate::model::tire::lateral_rising`], read from the force's own curve), else 0.
+/// patch mostly adheres; [`crate::model::tire::lateral_rising`], read from the force's own
+/// curve), else 0.
 #[inline]
 fn outer_tires<R: Real>(
     p: &Params<R>,
