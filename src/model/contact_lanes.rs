@@ -314,29 +314,34 @@ pub fn step<L: Lane, I: Inputs<L>>(
     let ttr_warning_t = L::select(warn, t_new, st.ttr_warning_t);
     // run::run_one's end: decided at or after t_end (calm long enough), or the step limit.
     let done = (steps.ge(lim.base) & calm_steps.ge(lim.hold)) | steps.ge(lim.limit);
+    // A plain function, not a closure: the closure was compiled out of line (outside the AVX2
+    // function, its vectors passed through memory) and called once per slot per step.
+    #[inline(always)]
+    fn keep_if<L: Lane>(leave: L::Mask, old: &mut L, new: L) {
+        *old = L::select(leave, *old, new);
+    }
     // The lanes that stay take the new state.
-    let keep = |old: &mut L, new: L| *old = L::select(leave, *old, new);
     for i in contact_slots(n) {
-        keep(&mut st.y[i], w.yt[i]);
+        keep_if(leave, &mut st.y[i], w.yt[i]);
     }
     for (old, new) in st.fz.iter_mut().zip(fz0) {
-        keep(old, new);
+        keep_if(leave, old, new);
     }
-    keep(&mut st.maneuver_stage, stage);
-    keep(&mut st.maneuver_t_rev, t_rev);
-    keep(&mut st.swa, swa0);
-    keep(&mut st.ay, ay0);
-    keep(&mut st.ltr, ltr0);
-    keep(&mut st.margin, margin);
-    keep(&mut st.ltr_max, ltr_max);
-    keep(&mut st.roll_max, roll_max);
-    keep(&mut st.ay_max, ay_max);
-    keep(&mut st.boundary_t, boundary_t);
-    keep(&mut st.steps, steps);
-    keep(&mut st.t, t_new);
-    keep(&mut st.calm_steps, calm_steps);
-    keep(&mut st.ttr_warning_t, ttr_warning_t);
-    keep(&mut st.lift_off_t, lift_off_t);
+    keep_if(leave, &mut st.maneuver_stage, stage);
+    keep_if(leave, &mut st.maneuver_t_rev, t_rev);
+    keep_if(leave, &mut st.swa, swa0);
+    keep_if(leave, &mut st.ay, ay0);
+    keep_if(leave, &mut st.ltr, ltr0);
+    keep_if(leave, &mut st.margin, margin);
+    keep_if(leave, &mut st.ltr_max, ltr_max);
+    keep_if(leave, &mut st.roll_max, roll_max);
+    keep_if(leave, &mut st.ay_max, ay_max);
+    keep_if(leave, &mut st.boundary_t, boundary_t);
+    keep_if(leave, &mut st.steps, steps);
+    keep_if(leave, &mut st.t, t_new);
+    keep_if(leave, &mut st.calm_steps, calm_steps);
+    keep_if(leave, &mut st.ttr_warning_t, ttr_warning_t);
+    keep_if(leave, &mut st.lift_off_t, lift_off_t);
     StepFlags { leave, done }
 }
 
