@@ -262,8 +262,8 @@ pub fn step<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) {
     let t = st.t;
     update_maneuver(p, st);
     let mut k1 = [R::zero(); N_DYN];
-    evaluate(p, road, st, t, &st.y.clone(), &mut k1, true);
-    if switch_phase(p, road, st) {
+    let recorded = evaluate(p, road, st, t, &st.y.clone(), &mut k1, true);
+    if switch_phase(p, road, st, recorded) {
         evaluate(p, road, st, t, &st.y.clone(), &mut k1, true);
     }
     if st.status != R::zero() || (st.phase() == phase::ROLLED && p.follow_rollover <= R::zero()) {
@@ -351,8 +351,8 @@ fn record_ground_contacts<R: Real>(p: &Params<R>, st: &mut State<R>) {
 pub fn evaluate_and_switch<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) -> bool {
     update_maneuver(p, st);
     let mut k1 = [R::zero(); N_DYN];
-    evaluate(p, road, st, st.t, &st.y.clone(), &mut k1, true);
-    switch_phase(p, road, st)
+    let recorded = evaluate(p, road, st, st.t, &st.y.clone(), &mut k1, true);
+    switch_phase(p, road, st, recorded)
 }
 
 /// Fishhook: start the reversal once the first steer is held and the roll rate has fallen under
@@ -408,8 +408,20 @@ pub fn roll_rate<R: Real>(_p: &Params<R>, st: &State<R>) -> R {
     }
 }
 
+/// What a start-of-step evaluation in the lifted phase found that [`switch_phase`] needs: whether
+/// sliding had no consistent solution (Painlevé, [`LiftedAux::painleve`]), and the curb approach
+/// speed it was evaluated with. The switch reads it instead of evaluating the same derivatives of
+/// the same state again (a fifth lifted evaluation per step) — where the recording has not changed
+/// that speed (a curb contact closing in this evaluation), else it evaluates them anew.
+#[derive(Clone, Copy, Debug)]
+struct LiftedRecord<R> {
+    painleve: bool,
+    curb_v0: R,
+}
+
 /// Evaluates the derivatives of the current phase at `(t, y)`; with `record`, also updates the
-/// run's outcomes and trace fields from this (start-of-step) evaluation.
+/// run's outcomes and trace fields from this (start-of-step) evaluation, and returns what the
+/// phase switch of the lifted phase reads from it.
 fn evaluate<R: Real>(
     p: &Params<R>,
     road: &RoadView<R>,
@@ -418,11 +430,12 @@ fn evaluate<R: Real>(
     y: &[R; N_DYN],
     dy: &mut [R; N_DYN],
     record: bool,
-) {
+) -> Option<LiftedRecord<R>> {
     *dy = [R::zero(); N_DYN];
     let swa = maneuver::steering_wheel_angle(p, t, st.maneuver_stage, st.maneuver_t_rev);
     let delta1 = maneuver::road_wheel_angle(p, swa);
     let curb_v0 = st.contact_v0[7];
+    let mut recorded = None;
     match st.phase() {
         phase::CONTACT => {
             let mut aux = Aux::default();
@@ -476,6 +489,10 @@ fn evaluate<R: Real>(
                     y[ALPHA],
                 );
                 record_common(st, t, lifted::body_roll(st, y), wc + y[ALPHA_D]);
+                recorded = Some(LiftedRecord {
+                    painleve: aux.painleve > R::zero(),
+                    curb_v0,
+                });
             }
         }
         _ => {
@@ -507,6 +524,7 @@ fn evaluate<R: Real>(
             }
         }
     }
+    recorded
 }
 
 /// Keeps the curb's approach speed while it is in contact (Lankarani–Nikravesh needs it), and
@@ -555,8 +573,14 @@ impl<R: Real> State<R> {
     }
 }
 
-/// Applies at most one phase switch from the start-of-step evaluation; true if it switched.
-fn switch_phase<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) -> bool {
+/// Applies at most one phase switch from the start-of-step evaluation (`recorded`: what it left
+/// for the switch); true if it switched.
+fn switch_phase<R: Real>(
+    p: &Params<R>,
+    road: &RoadView<R>,
+    st: &mut State<R>,
+    recorded: Option<LiftedRecord<R>>,
+) -> bool {
     let t = st.t;
     let fixed_angle = p.rollover_angle_rad > R::zero();
     let mark_rolled = |st: &mut State<R>| {
@@ -645,20 +669,27 @@ fn switch_phase<R: Real>(p: &Params<R>, road: &RoadView<R>, st: &mut State<R>) -
                 return true;
             }
             // Sliding without a consistent solution: the impact of the rigid limit sticks P.
-            let swa = maneuver::steering_wheel_angle(p, t, st.maneuver_stage, st.maneuver_t_rev);
-            let mut dy = [R::zero(); N_DYN];
-            let mut aux = LiftedAux::default();
-            let y = st.y;
-            lifted::derivs(
-                p,
-                st,
-                &y,
-                maneuver::road_wheel_angle(p, swa),
-                st.contact_v0[7],
-                &mut dy,
-                &mut aux,
-            );
-            if aux.painleve > R::zero() && st.y[V] != R::zero() {
+            let painleve = match recorded {
+                Some(r) if r.curb_v0 == st.contact_v0[7] => r.painleve,
+                _ => {
+                    let swa =
+                        maneuver::steering_wheel_angle(p, t, st.maneuver_stage, st.maneuver_t_rev);
+                    let mut dy = [R::zero(); N_DYN];
+                    let mut aux = LiftedAux::default();
+                    let y = st.y;
+                    lifted::derivs(
+                        p,
+                        st,
+                        &y,
+                        maneuver::road_wheel_angle(p, swa),
+                        st.contact_v0[7],
+                        &mut dy,
+                        &mut aux,
+                    );
+                    aux.painleve > R::zero()
+                }
+            };
+            if painleve && st.y[V] != R::zero() {
                 lifted::sticking_impact(p, st);
                 return true;
             }
