@@ -226,6 +226,8 @@ fn record_common(t: f32, roll: f32, margin: f32) {
 var<private> EV_SWA: f32;
 var<private> EV_AUX: Aux;
 var<private> EV_LAUX: LiftedAux;
+// The curb approach speed the last lifted `evaluate` used (`LiftedRecord` in step.rs).
+var<private> EV_CURB_V0: f32;
 var<private> EV_FB_AY: f32;
 
 // `evaluate`: the derivatives of the current phase at (t, y); keeps their by-products for
@@ -246,6 +248,7 @@ fn evaluate(t: f32, y: Dyn) -> Dyn {
             var aux: LiftedAux;
             let dy = lifted_derivs(y, delta1, curb_v0, &aux);
             EV_LAUX = aux;
+            EV_CURB_V0 = curb_v0;
             return dy;
         }
         default: {
@@ -649,11 +652,15 @@ fn switch_lifted_or_airborne(t: f32, fixed_angle: bool) -> bool {
         saved = st;
         land(s_land);
     }
-    // Lifted: sliding without a consistent solution (the impact of the rigid limit sticks P).
-    // Airborne: the pivot's normal force after `land`.
-    let swa = steering_wheel_angle(st.t, st.maneuver_stage, st.maneuver_t_rev);
-    var laux: LiftedAux;
-    let ldy = lifted_derivs(st.y, road_wheel_angle(swa), st.contact_v0[7], &laux);
+    // Lifted: sliding without a consistent solution (the impact of the rigid limit sticks P),
+    // read from the start-of-step evaluation of this state unless its recording changed the
+    // curb approach speed (`LiftedRecord` in step.rs). Airborne: the pivot's normal force after
+    // `land`.
+    var laux = EV_LAUX;
+    if !lifted || EV_CURB_V0 != st.contact_v0[7] {
+        let swa = steering_wheel_angle(st.t, st.maneuver_stage, st.maneuver_t_rev);
+        let ldy = lifted_derivs(st.y, road_wheel_angle(swa), st.contact_v0[7], &laux);
+    }
     if !lifted {
         let n = laux.normal;
         if n > 0.0 && abs(f_wheel - n) <= LANDING_FORCE_TOLERANCE * n {
