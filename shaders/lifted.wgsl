@@ -13,7 +13,6 @@ struct LiftedAux {
     curb_depth: f32,
     curb_rate: f32,
     stick: f32,
-    capacity: f32,
     painleve: f32,
 }
 
@@ -33,9 +32,17 @@ fn axle_share(i: u32) -> f32 {
 }
 
 // `outer_tires`: tire forces of the loaded side at pivot load `normal`, the per-axle loads written
-// to `fz_axle`; adhesion 1 when every tire's slip is on the rising branch of its curve.
-fn outer_tires(y: Dyn, delta1: f32, fdrive: f32, normal: f32, fz_axle: ptr<function, array<f32, MAX_AXLES>>)
-    -> OuterTires {
+// to `fz_axle`; adhesion 1 when every tire's slip is on the rising branch of its curve. The
+// capacity and the adhesion only with `hinge` (the hinge's test reads them at its load alone),
+// else 0 and 1.
+fn outer_tires(
+    y: Dyn,
+    delta1: f32,
+    fdrive: f32,
+    normal: f32,
+    fz_axle: ptr<function, array<f32, MAX_AXLES>>,
+    hinge: bool,
+) -> OuterTires {
     let s = st.pivot_side;
     let j = -s; // the side that carries the load: right (j = −1) when s = +1
     let u = y[S_U];
@@ -69,9 +76,11 @@ fn outer_tires(y: Dyn, delta1: f32, fdrive: f32, normal: f32, fz_axle: ptr<funct
         // Camber of the loaded tires: the body's roll relative to the road.
         let gamma = y[s_phiu(i)] + s * (st.pivot_alpha_touch - y[S_ALPHA]);
         let fw = tire_forces(j, a.tires_per_side, fz, alpha, gamma, fxw_cmd);
-        cap = cap + lateral_capacity(a.tires_per_side, fz, fxw_cmd);
-        if !lateral_rising(fz / a.tires_per_side, j * alpha, j * gamma, P.road_friction_scale) {
-            adhesion = 0.0;
+        if hinge {
+            cap = cap + lateral_capacity(a.tires_per_side, fz, fxw_cmd);
+            if !lateral_rising(fz / a.tires_per_side, j * alpha, j * gamma, P.road_friction_scale) {
+                adhesion = 0.0;
+            }
         }
         let fx = fw.x * cd - fw.y * sd;
         let fy = fw.x * sd + fw.y * cd;
@@ -203,7 +212,7 @@ fn lifted_derivs(y: Dyn, delta1: f32, curb_v0: f32, aux: ptr<function, LiftedAux
     let n_h = m * (g - rr * sa * add_h - rr * ca * om2);
     let f_h = m * (a_p + s * (rr * ca * add_h - rr * sa * om2)) - fc;
     var fz_h: array<f32, MAX_AXLES>;
-    let th = outer_tires(y, delta1, fdrive, n_h, &fz_h);
+    let th = outer_tires(y, delta1, fdrive, n_h, &fz_h, true);
     (*aux).fz_axle = fz_h;
 
     // Slide: F = Magic-Formula force, N linear in F to first order (F = k N at the hinge's load).
@@ -214,7 +223,7 @@ fn lifted_derivs(y: Dyn, delta1: f32, curb_v0: f32, aux: ptr<function, LiftedAux
     var fy0 = th.fy;
     if !(n_h > 0.0) {
         var fz_r: array<f32, MAX_AXLES>;
-        fy0 = outer_tires(y, delta1, fdrive, n_ref, &fz_r).fy;
+        fy0 = outer_tires(y, delta1, fdrive, n_ref, &fz_r, false).fy;
         (*aux).fz_axle = fz_r;
     }
     let lin = 1.0 - m * rr * rr * sa * ca * (s * fy0 / n_ref) / den;
@@ -222,14 +231,13 @@ fn lifted_derivs(y: Dyn, delta1: f32, curb_v0: f32, aux: ptr<function, LiftedAux
     var fx_sum = th.fx;
     var fy_sum = th.fy;
     var mz = th.mz;
-    var cap = th.cap;
     var alpha_dd = add_h;
     var normal = n_h;
     var stick = !consistent;
     if consistent {
         let n_s = (b - m * rr * sa * a0 / den) / lin;
         var fz_s: array<f32, MAX_AXLES>;
-        let ts = outer_tires(y, delta1, fdrive, n_s, &fz_s);
+        let ts = outer_tires(y, delta1, fdrive, n_s, &fz_s, false);
         // The hinge holds the pivot when the sliding force would push it in the tipping direction
         // beyond the holding force, and that force lies inside the friction cone.
         stick = n_h > 0.0 && th.adhesion > 0.0 && s * ts.fy > s * f_h && abs(f_h) < th.cap;
@@ -237,7 +245,6 @@ fn lifted_derivs(y: Dyn, delta1: f32, curb_v0: f32, aux: ptr<function, LiftedAux
             fx_sum = ts.fx;
             fy_sum = ts.fy;
             mz = ts.mz;
-            cap = ts.cap;
             (*aux).fz_axle = fz_s;
             alpha_dd = (a0 - rr * ca * s * fy_sum) / den;
             normal = b - m * rr * sa * alpha_dd;
@@ -272,7 +279,6 @@ fn lifted_derivs(y: Dyn, delta1: f32, curb_v0: f32, aux: ptr<function, LiftedAux
     (*aux).ay = (fy_sum + fc) / m;
     (*aux).curb_depth = curb_depth;
     (*aux).stick = select(0.0, 1.0, stick);
-    (*aux).capacity = cap;
     (*aux).painleve = select(1.0, 0.0, consistent);
     return dy;
 }

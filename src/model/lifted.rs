@@ -42,8 +42,6 @@ pub struct LiftedAux<R> {
     pub curb_rate: R,
     /// 1 when the pivot sticks (hinge), 0 when it slides with the Magic-Formula force.
     pub stick: R,
-    /// Friction capacity of the outer tires at the load of the chosen mode, N.
-    pub capacity: R,
     /// 1 when sliding has no consistent solution (Painlevé), else 0.
     pub painleve: R,
 }
@@ -107,9 +105,10 @@ fn outer_kinematics<R: Real>(
 /// with the per-axle loads written to `fz_axle`. `adhesion` is 1 when every tire's slip lies on the
 /// rising branch of its Magic-Formula curve (|F_y| grows with |α|, before the peak: the contact
 /// patch mostly adheres; [`crate::model::tire::lateral_rising`], read from the force's own
-/// curve), else 0.
+/// curve), else 0. The hinge's test reads the capacity and the adhesion at the hinge's load only:
+/// with `HINGE` false (the other loads) both are left out and returned as 0 and 1.
 #[inline]
-fn outer_tires<R: Real>(
+fn outer_tires<R: Real, const HINGE: bool>(
     p: &Params<R>,
     st: &State<R>,
     kin: &OuterKinematics<R>,
@@ -129,7 +128,7 @@ fn outer_tires<R: Real>(
         let t = a.half_track_m;
         let roll_res = p.rolling_resistance * fz * kin.vxw[i].signum();
         let fxw_cmd = R::c(0.5) * a.drive_share * fdrive - roll_res;
-        let (fxw, fyw, rising) = tire_forces_and_rising::<R, true>(
+        let (fxw, fyw, rising) = tire_forces_and_rising::<R, HINGE>(
             p,
             j,
             a.tires_per_side,
@@ -138,9 +137,11 @@ fn outer_tires<R: Real>(
             kin.gamma[i],
             fxw_cmd,
         );
-        cap = cap + lateral_capacity(p, a.tires_per_side, fz, fxw_cmd);
-        if !rising {
-            adhesion = R::zero();
+        if HINGE {
+            cap = cap + lateral_capacity(p, a.tires_per_side, fz, fxw_cmd);
+            if !rising {
+                adhesion = R::zero();
+            }
         }
         let fx = fxw * cd - fyw * sd;
         let fy = fxw * sd + fyw * cd;
@@ -209,7 +210,8 @@ pub fn derivs<R: Real>(
     let n_h = m * (g - rr * sa * add_h - rr * ca * om2);
     let f_h = m * (a_p + s * (rr * ca * add_h - rr * sa * om2)) - fc;
     let kin = outer_kinematics(p, st, y, delta1);
-    let (fx_h, fy_h, mz_h, cap_h, adh_h) = outer_tires(p, st, &kin, fdrive, n_h, &mut aux.fz_axle);
+    let (fx_h, fy_h, mz_h, cap_h, adh_h) =
+        outer_tires::<R, true>(p, st, &kin, fdrive, n_h, &mut aux.fz_axle);
 
     // Slide: F = Magic-Formula force, N from (3.3)+(3.5) with F linear in N to first order
     // (F = k N at the hinge's load), then the tires once more at that load.
@@ -220,18 +222,18 @@ pub fn derivs<R: Real>(
     let fy0 = if n_h > R::zero() {
         fy_h
     } else {
-        outer_tires(p, st, &kin, fdrive, n_ref, &mut aux.fz_axle).1
+        outer_tires::<R, false>(p, st, &kin, fdrive, n_ref, &mut aux.fz_axle).1
     };
     let lin = R::one() - m * rr * rr * sa * ca * (s * fy0 / n_ref) / den;
     let consistent = lin > R::zero();
-    let (mut fx_sum, mut fy_sum, mut mz, mut cap) = (fx_h, fy_h, mz_h, cap_h);
+    let (mut fx_sum, mut fy_sum, mut mz) = (fx_h, fy_h, mz_h);
     let mut alpha_dd = add_h;
     let mut normal = n_h;
     let mut stick = !consistent;
     if consistent {
         let n_s = (b - m * rr * sa * a0 / den) / lin;
         let mut fz_s = aux.fz_axle;
-        let (fx1, fy1, mz1, cap1, _) = outer_tires(p, st, &kin, fdrive, n_s, &mut fz_s);
+        let (fx1, fy1, mz1, _, _) = outer_tires::<R, false>(p, st, &kin, fdrive, n_s, &mut fz_s);
         // The hinge holds the pivot instead when the tires adhere (rising branch), their force
         // would push the pivot in the tipping direction beyond the holding force, and that
         // force lies inside the friction cone.
@@ -240,7 +242,6 @@ pub fn derivs<R: Real>(
             fx_sum = fx1;
             fy_sum = fy1;
             mz = mz1;
-            cap = cap1;
             aux.fz_axle = fz_s;
             alpha_dd = (a0 - rr * ca * s * fy_sum) / den;
             normal = b - m * rr * sa * alpha_dd;
@@ -280,7 +281,6 @@ pub fn derivs<R: Real>(
     aux.curb_depth = curb_depth;
     aux.stick = if stick { R::one() } else { R::zero() };
     aux.painleve = if consistent { R::zero() } else { R::one() };
-    aux.capacity = cap;
 }
 
 /// Lateral offset of axle `i`'s contact point of side `j` from the pivot (their load-weighted mean)
