@@ -199,23 +199,28 @@ pub fn tire_forces_and_rising<L: lane::Lane, const RISING: bool>(
 /// reduced by the friction ellipse of the commanded drive force as in [`tire_forces`]. This is the
 /// friction cone of the lifted phase's pivot and the wheel-line friction of the free body: the
 /// friction level of the road, which the rigid tilt of a lifted or airborne body does not raise.
-#[inline]
-pub fn lateral_capacity<R: Real>(p: &Params<R>, n_t: R, fz: R, fx_w: R) -> R {
-    if fz <= R::zero() {
-        return R::zero();
+#[inline(always)]
+pub fn lateral_capacity<L: lane::Lane>(p: &Params<L>, n_t: L, fz: L, fx_w: L) -> L {
+    let z = L::zero();
+    let unloaded = fz.le(z);
+    // One vehicle returns early (as the lifted phase's unloaded tires allow); lanes select.
+    if L::LANES == 1 && L::all(unloaded) {
+        return z;
     }
     let c = &p.tire;
-    let (fz1, _, _, _) = tire::limit_inputs(c, fz / n_t, R::zero(), R::zero(), R::zero());
+    let (fz1, _, _, _) = tire::limit_inputs(c, fz / n_t, z, z, z);
     let fz0 = c.fnomin * c.lfzo;
     let dfz = (fz1 - fz0) / fz0;
     let mu = p.road_friction_scale;
     let dy = ((c.pdy1 + c.pdy2 * dfz) * c.lmuy * mu * fz1).abs();
     let fx_max = n_t * longitudinal_peak(c, fz1, mu);
-    if fx_max <= R::zero() {
-        return R::zero();
+    let no_peak = fx_max.le(z);
+    if L::LANES == 1 && L::all(no_peak) {
+        return z;
     }
     let ratio = fx_w.max(-fx_max).min(fx_max) / fx_max;
-    n_t * dy * (R::one() - ratio * ratio).max(R::zero()).sqrt()
+    let cap = n_t * dy * (L::one() - ratio * ratio).max(z).sqrt();
+    L::select(unloaded | no_peak, z, cap)
 }
 
 /// Peak longitudinal force `Dx = μx·Fz` of one tire (PAC2002, γ = 0), N: the friction-ellipse axis,

@@ -20,8 +20,9 @@
 use crate::model::contact::{
     lankarani_nikravesh, lateral_capacity, tire_forces_and_rising, SLIP_SPEED_MIN,
 };
+use crate::model::lane::Lane;
 use crate::model::maneuver;
-use crate::model::params::Params;
+use crate::model::params::{Params, MAX_AXLES};
 use crate::model::state::slot::phiu;
 use crate::model::state::slot::*;
 use crate::model::state::State;
@@ -49,29 +50,30 @@ pub struct LiftedAux<R> {
 /// The loaded side's per-axle slip kinematics, which do not depend on the pivot load: taken once
 /// per evaluation for the two or three loads [`outer_tires`] is called at.
 #[derive(Clone, Copy)]
-struct OuterKinematics<R> {
+struct OuterKinematics<L> {
     /// Sine and cosine of the axle's steer angle.
-    sd: [R; crate::model::params::MAX_AXLES],
-    cd: [R; crate::model::params::MAX_AXLES],
+    sd: [L; MAX_AXLES],
+    cd: [L; MAX_AXLES],
     /// Longitudinal wheel-frame speed, m/s.
-    vxw: [R; crate::model::params::MAX_AXLES],
+    vxw: [L; MAX_AXLES],
     /// Slip angle, rad.
-    alpha: [R; crate::model::params::MAX_AXLES],
+    alpha: [L; MAX_AXLES],
     /// Camber of the loaded tires (the body's roll relative to the road), rad.
-    gamma: [R; crate::model::params::MAX_AXLES],
+    gamma: [L; MAX_AXLES],
 }
 
-#[inline]
-fn outer_kinematics<R: Real>(
-    p: &Params<R>,
-    st: &State<R>,
-    y: &[R; N_DYN],
-    delta1: R,
-) -> OuterKinematics<R> {
+#[inline(always)]
+fn outer_kinematics<L: Lane>(
+    p: &Params<L>,
+    sh: &LiftedShape,
+    st: &State<L>,
+    y: &[L; N_DYN],
+    delta1: L,
+) -> OuterKinematics<L> {
     let s = st.pivot_side;
     let j = -s; // the side that carries the load: right (j = −1) when s = +1
     let (u, vp, yaw) = (y[U], y[V], y[R]);
-    let z = [R::zero(); crate::model::params::MAX_AXLES];
+    let z = [L::zero(); MAX_AXLES];
     let mut k = OuterKinematics {
         sd: z,
         cd: z,
@@ -79,12 +81,12 @@ fn outer_kinematics<R: Real>(
         alpha: z,
         gamma: z,
     };
-    for i in 0..p.axle_count() {
+    for i in 0..sh.n_axles {
         let a = &p.axles[i];
-        let steer = if a.ackermann_ratio != R::zero() {
+        let steer = if sh.steered[i] {
             maneuver::axle_steer(a.ackermann_ratio, delta1)
         } else {
-            R::zero()
+            L::zero()
         };
         let (sd, cd) = (steer.sin(), steer.cos());
         let t = a.half_track_m;
@@ -95,8 +97,8 @@ fn outer_kinematics<R: Real>(
         k.sd[i] = sd;
         k.cd[i] = cd;
         k.vxw[i] = vxw;
-        k.alpha[i] = vyw.atan2(vxw.abs().max(R::c(SLIP_SPEED_MIN)));
-        k.gamma[i] = y[phiu(i)] + s * (st.pivot_alpha_touch - al_of(y));
+        k.alpha[i] = vyw.atan2(vxw.abs().max(L::c(SLIP_SPEED_MIN)));
+        k.gamma[i] = y[phiu(i)] + s * (st.pivot_alpha_touch - y[ALPHA]);
     }
     k
 }
@@ -107,28 +109,29 @@ fn outer_kinematics<R: Real>(
 /// patch mostly adheres; [`crate::model::tire::lateral_rising`], read from the force's own
 /// curve), else 0. The hinge's test reads the capacity and the adhesion at the hinge's load only:
 /// with `HINGE` false (the other loads) both are left out and returned as 0 and 1.
-#[inline]
-fn outer_tires<R: Real, const HINGE: bool>(
-    p: &Params<R>,
-    st: &State<R>,
-    kin: &OuterKinematics<R>,
-    fdrive: R,
-    normal: R,
-    fz_axle: &mut [R; crate::model::params::MAX_AXLES],
-) -> (R, R, R, R, R) {
+#[inline(always)]
+fn outer_tires<L: Lane, const HINGE: bool>(
+    p: &Params<L>,
+    sh: &LiftedShape,
+    st: &State<L>,
+    kin: &OuterKinematics<L>,
+    fdrive: L,
+    normal: L,
+    fz_axle: &mut [L; MAX_AXLES],
+) -> (L, L, L, L, L) {
     let j = -st.pivot_side; // the side that carries the load
-    let nn = normal.max(R::zero());
-    let (mut fx_sum, mut fy_sum, mut mz, mut cap) = (R::zero(), R::zero(), R::zero(), R::zero());
-    let mut adhesion = R::one();
-    for i in 0..p.axle_count() {
+    let nn = normal.max(L::zero());
+    let (mut fx_sum, mut fy_sum, mut mz, mut cap) = (L::zero(), L::zero(), L::zero(), L::zero());
+    let mut adhesion = L::one();
+    for i in 0..sh.n_axles {
         let a = &p.axles[i];
         let fz = nn * axle_share(p, i);
         fz_axle[i] = fz;
         let (sd, cd) = (kin.sd[i], kin.cd[i]);
         let t = a.half_track_m;
         let roll_res = p.rolling_resistance * fz * kin.vxw[i].signum();
-        let fxw_cmd = R::c(0.5) * a.drive_share * fdrive - roll_res;
-        let (fxw, fyw, rising) = tire_forces_and_rising::<R, HINGE>(
+        let fxw_cmd = L::c(0.5) * a.drive_share * fdrive - roll_res;
+        let (fxw, fyw, rising) = tire_forces_and_rising::<L, HINGE>(
             p,
             j,
             a.tires_per_side,
@@ -139,9 +142,7 @@ fn outer_tires<R: Real, const HINGE: bool>(
         );
         if HINGE {
             cap = cap + lateral_capacity(p, a.tires_per_side, fz, fxw_cmd);
-            if !rising {
-                adhesion = R::zero();
-            }
+            adhesion = L::select(rising, adhesion, L::zero());
         }
         let fx = fxw * cd - fyw * sd;
         let fy = fxw * sd + fyw * cd;
@@ -152,16 +153,49 @@ fn outer_tires<R: Real, const HINGE: bool>(
     (fx_sum, fy_sum, mz, cap, adhesion)
 }
 
-#[inline(always)]
-fn al_of<R: Real>(y: &[R; N_DYN]) -> R {
-    y[ALPHA]
-}
-
 /// Axle `i`'s share of the static weight (the lifted phase's load split).
 #[inline(always)]
-pub fn axle_share<R: Real>(p: &Params<R>, i: usize) -> R {
+pub fn axle_share<L: Lane>(p: &Params<L>, i: usize) -> L {
     let a = &p.axles[i];
     (a.static_tire_load_left_n + a.static_tire_load_right_n) / p.total_weight_n
+}
+
+/// What [`equations`] branches on that every lane of a lane group shares (for one vehicle, its
+/// own): the axle count and which axles are steered (`contact::Shape`'s fields of the same names).
+#[derive(Clone, Copy, Debug)]
+pub struct LiftedShape {
+    pub n_axles: usize,
+    pub steered: [bool; MAX_AXLES],
+}
+
+impl LiftedShape {
+    #[inline(always)]
+    pub fn of<R: Real>(p: &Params<R>) -> LiftedShape {
+        let n_axles = p.axle_count();
+        let mut steered = [false; MAX_AXLES];
+        for i in 0..n_axles {
+            steered[i] = p.axles[i].ackermann_ratio != R::zero();
+        }
+        LiftedShape { n_axles, steered }
+    }
+}
+
+impl From<&crate::model::contact::Shape> for LiftedShape {
+    fn from(sh: &crate::model::contact::Shape) -> LiftedShape {
+        LiftedShape {
+            n_axles: sh.n_axles,
+            steered: sh.steered,
+        }
+    }
+}
+
+/// The curb's terms in the lifted equations ([`curb`]): ΣF_c, Σ h_c cos a_i F_c,i (the α
+/// equation's moment arm), Σ x_i F_c,i.
+#[derive(Clone, Copy, Debug)]
+pub struct CurbTerms<L> {
+    pub fc: L,
+    pub hc_fc: L,
+    pub mz: L,
 }
 
 /// Time derivatives of the lifted-phase slots.
@@ -174,7 +208,8 @@ pub fn axle_share<R: Real>(p: &Params<R>, i: usize) -> R {
 /// force beyond the hinge's, which feeds its own normal force (`N = N₀ + c·sF`, c > 0) towards
 /// Painlevé's inconsistency, is never applied and `N ≤ N_hinge ≤ M (g + |u r|/2)`. Where sliding
 /// has no consistent solution at all (`1 − c·F/N ≤ 0`, Painlevé), the hinge is taken (the
-/// tangential impact of the rigid limit ends in sticking). No denominator is floored.
+/// tangential impact of the rigid limit ends in sticking). No denominator is floored. The
+/// [`equations`] of one vehicle, with its curb.
 #[inline]
 pub fn derivs<R: Real>(
     p: &Params<R>,
@@ -185,6 +220,39 @@ pub fn derivs<R: Real>(
     dy: &mut [R; N_DYN],
     aux: &mut LiftedAux<R>,
 ) {
+    // Curb on the pivot side: one Lankarani–Nikravesh contact per axle at the wheel point at curb
+    // height, with yaw — the points of road contact moved by the rigid rotation (`curb`).
+    let (fc, hc_fc, mz_c, curb_depth, curb_rate) = curb(p, st, y, curb_v0);
+    if curb_depth > R::zero() {
+        aux.curb_rate = curb_rate;
+    }
+    let cb = CurbTerms {
+        fc,
+        hc_fc,
+        mz: mz_c,
+    };
+    equations(p, &LiftedShape::of(p), st, y, delta1, cb, dy, aux);
+    aux.curb_depth = curb_depth;
+}
+
+/// The lifted-phase equations, written once: evaluated in `f64` (the reference), in `f32` and in
+/// sixteen `f32` lanes in lockstep (`model::lifted_lanes`), where the choice between sticking and
+/// sliding is a [`Lane::select`] per lane (the loads the lanes need, evaluated where any lane
+/// needs them). Writes the lifted-phase slots of `dy` (no other) and `normal`, `ay`, `fz_axle`
+/// (its axles), `stick`, `painleve` of `aux`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn equations<L: Lane>(
+    p: &Params<L>,
+    sh: &LiftedShape,
+    st: &State<L>,
+    y: &[L; N_DYN],
+    delta1: L,
+    cb: CurbTerms<L>,
+    dy: &mut [L; N_DYN],
+    aux: &mut LiftedAux<L>,
+) {
+    let z = L::zero();
     let g = p.gravity_mps2;
     let m = p.total_mass_kg;
     let s = st.pivot_side;
@@ -194,13 +262,7 @@ pub fn derivs<R: Real>(
     let (al, ald) = (y[ALPHA], y[ALPHA_D]);
     let (sa, ca) = (al.sin(), al.cos());
     let (fdrive, pid_i, pid_f) = maneuver::pid(p, u, y[PID_I], y[PID_F]);
-
-    // Curb on the pivot side: one Lankarani–Nikravesh contact per axle at the wheel point at curb
-    // height, with yaw — the points of road contact moved by the rigid rotation (`curb`).
-    let (fc, hc_fc, mz_c, curb_depth, curb_rate) = curb(p, st, y, curb_v0);
-    if curb_depth > R::zero() {
-        aux.curb_rate = curb_rate;
-    }
+    let (fc, hc_fc) = (cb.fc, cb.hc_fc);
     let fcs = s * fc;
     let om2 = ald * ald;
 
@@ -209,78 +271,72 @@ pub fn derivs<R: Real>(
     let add_h = (m * g * rr * sa - s * m * a_p * rr * ca + s * hc_fc) / (theta + m * rr * rr);
     let n_h = m * (g - rr * sa * add_h - rr * ca * om2);
     let f_h = m * (a_p + s * (rr * ca * add_h - rr * sa * om2)) - fc;
-    let kin = outer_kinematics(p, st, y, delta1);
+    let kin = outer_kinematics(p, sh, st, y, delta1);
+    let mut fz_h = [z; MAX_AXLES];
     let (fx_h, fy_h, mz_h, cap_h, adh_h) =
-        outer_tires::<R, true>(p, st, &kin, fdrive, n_h, &mut aux.fz_axle);
+        outer_tires::<L, true>(p, sh, st, &kin, fdrive, n_h, &mut fz_h);
 
     // Slide: F = Magic-Formula force, N from (3.3)+(3.5) with F linear in N to first order
     // (F = k N at the hinge's load), then the tires once more at that load.
     let den = theta + m * rr * rr * sa * sa;
     let a0 = m * g * rr * sa - m * rr * rr * sa * ca * om2 - rr * ca * fcs + s * hc_fc;
     let b = m * (g - rr * ca * om2);
-    let n_ref = n_h.max(m * g * R::c(1e-3));
-    let fy0 = if n_h > R::zero() {
-        fy_h
-    } else {
-        outer_tires::<R, false>(p, st, &kin, fdrive, n_ref, &mut aux.fz_axle).1
-    };
-    let lin = R::one() - m * rr * rr * sa * ca * (s * fy0 / n_ref) / den;
-    let consistent = lin > R::zero();
-    let (mut fx_sum, mut fy_sum, mut mz) = (fx_h, fy_h, mz_h);
-    let mut alpha_dd = add_h;
-    let mut normal = n_h;
+    let n_ref = n_h.max(m * g * L::c(1e-3));
+    // The force at a reference load where the hinge carries none (`!(n_h > 0)`: NaN too).
+    let at_ref = !n_h.gt(z);
+    let mut fy0 = fy_h;
+    if L::any(at_ref) {
+        let mut fz_r = [z; MAX_AXLES];
+        let fy_r = outer_tires::<L, false>(p, sh, st, &kin, fdrive, n_ref, &mut fz_r).1;
+        fy0 = L::select(at_ref, fy_r, fy_h);
+    }
+    let lin = L::one() - m * rr * rr * sa * ca * (s * fy0 / n_ref) / den;
+    let consistent = lin.gt(z);
+    // Sliding, where it has a consistent solution.
+    let (mut fx1, mut fy1, mut mz1) = (z, z, z);
+    let mut fz_s = [z; MAX_AXLES];
     let mut stick = !consistent;
-    if consistent {
+    if L::any(consistent) {
         let n_s = (b - m * rr * sa * a0 / den) / lin;
-        let mut fz_s = aux.fz_axle;
-        let (fx1, fy1, mz1, _, _) = outer_tires::<R, false>(p, st, &kin, fdrive, n_s, &mut fz_s);
+        (fx1, fy1, mz1, _, _) = outer_tires::<L, false>(p, sh, st, &kin, fdrive, n_s, &mut fz_s);
         // The hinge holds the pivot instead when the tires adhere (rising branch), their force
         // would push the pivot in the tipping direction beyond the holding force, and that
         // force lies inside the friction cone.
-        stick = n_h > R::zero() && adh_h > R::zero() && s * fy1 > s * f_h && f_h.abs() < cap_h;
-        if !stick {
-            fx_sum = fx1;
-            fy_sum = fy1;
-            mz = mz1;
-            aux.fz_axle = fz_s;
-            alpha_dd = (a0 - rr * ca * s * fy_sum) / den;
-            normal = b - m * rr * sa * alpha_dd;
-        }
+        let holds = n_h.gt(z) & adh_h.gt(z) & (s * fy1).gt(s * f_h) & f_h.abs().lt(cap_h);
+        stick = stick | holds;
     }
-    if stick {
-        // The hinge force replaces the Magic-Formula sum; the difference is spread over the axles
-        // by their load share (yaw moment of the correction about the reference station).
-        let df = f_h - fy_sum;
-        for i in 0..p.axle_count() {
-            mz = mz + p.axles[i].x_m * axle_share(p, i) * df;
-        }
-        fy_sum = f_h;
-        alpha_dd = add_h;
-        normal = n_h;
-        for i in 0..p.axle_count() {
-            aux.fz_axle[i] = n_h.max(R::zero()) * axle_share(p, i);
-        }
+    let alpha_dd_s = (a0 - rr * ca * s * fy1) / den;
+    let normal_s = b - m * rr * sa * alpha_dd_s;
+    // Sticking: the hinge force replaces the Magic-Formula sum; the difference is spread over
+    // the axles by their load share (yaw moment of the correction about the reference station).
+    let df = f_h - fy_h;
+    let mut mz_st = mz_h;
+    for i in 0..sh.n_axles {
+        mz_st = mz_st + p.axles[i].x_m * axle_share(p, i) * df;
+    }
+    let fx_sum = L::select(stick, fx_h, fx1);
+    let fy_sum = L::select(stick, f_h, fy1);
+    let mz = L::select(stick, mz_st, mz1);
+    let alpha_dd = L::select(stick, add_h, alpha_dd_s);
+    let normal = L::select(stick, n_h, normal_s);
+    for i in 0..sh.n_axles {
+        aux.fz_axle[i] = L::select(stick, n_h.max(z) * axle_share(p, i), fz_s[i]);
     }
     let yrel_dd = s * (rr * ca * alpha_dd - rr * sa * om2);
     dy[X] = u;
     dy[Y] = vp;
     dy[PSI] = yaw;
     dy[U] = fx_sum / m + vp * yaw;
-    dy[V] = if stick {
-        R::zero()
-    } else {
-        (fy_sum + fc) / m - u * yaw - yrel_dd
-    };
-    dy[R] = (mz + mz_c) / p.yaw_inertia_kgm2;
+    dy[V] = L::select(stick, z, (fy_sum + fc) / m - u * yaw - yrel_dd);
+    dy[R] = (mz + cb.mz) / p.yaw_inertia_kgm2;
     dy[ALPHA] = ald;
     dy[ALPHA_D] = alpha_dd;
     dy[PID_I] = pid_i;
     dy[PID_F] = pid_f;
     aux.normal = normal;
     aux.ay = (fy_sum + fc) / m;
-    aux.curb_depth = curb_depth;
-    aux.stick = if stick { R::one() } else { R::zero() };
-    aux.painleve = if consistent { R::zero() } else { R::one() };
+    aux.stick = L::select(stick, L::one(), z);
+    aux.painleve = L::select(consistent, z, L::one());
 }
 
 /// Lateral offset of axle `i`'s contact point of side `j` from the pivot (their load-weighted mean)
@@ -355,7 +411,7 @@ pub fn sticking_impact<R: Real>(p: &Params<R>, st: &mut State<R>) {
 
 /// Body roll angle (rad) in the lifted phase: roll at lift-off plus the rigid rotation since.
 #[inline(always)]
-pub fn body_roll<R: Real>(st: &State<R>, y: &[R; N_DYN]) -> R {
+pub fn body_roll<L: Lane>(st: &State<L>, y: &[L; N_DYN]) -> L {
     st.pivot_body_roll0 + st.pivot_side * (st.pivot_alpha0 - y[ALPHA])
 }
 
