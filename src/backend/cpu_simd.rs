@@ -2,13 +2,18 @@
 //! two AVX2 registers per value, so every operation is two independent instructions side by
 //! side — the lane step is paced by its dependent chains, and a second chain beside each keeps
 //! the pipelines fuller; README *Vectorized CPU path* for what it bought), structure-of-arrays
-//! parameters and state, the road-contact phase — almost every step of a run — in masked
-//! lockstep (`model::contact_lanes`). A vehicle leaves its lane as soon as a step needs the
-//! scalar path (every tire of one side without load, so possibly a lift-off; a fixed rollover
-//! angle reached; a non-finite or diverged state): it goes on from the exact `f32` state before
-//! that step on the scalar `f32` path (`run::run_until`) until its run ends — then the lane takes
-//! the next vehicle — or it is back in road contact, never rolled, no status, no side fully
-//! unloaded, where the lane takes it again. Runs with a curb, or starting outside road contact (an initial roll,
+//! parameters and state, the road-contact phase — almost every step of a run — and the
+//! one-side-lifted phase in masked lockstep (`model::contact_lanes`, `model::lifted_lanes`: a
+//! group step runs each phase's step on the lanes in that phase, the others held). A vehicle
+//! leaves its lane as soon as a step needs the scalar path (a phase switch or a step that could
+//! take one: every tire of one side without load, a touch-down, a take-off, a tip over, a
+//! sticking impact; a fixed rollover angle reached; a non-finite or diverged state): it goes on
+//! from the exact `f32` state before that step on the scalar `f32` path (`run::run_until`) until
+//! its run ends — then the lane takes the next vehicle — or it is back in road contact or in the
+//! lifted phase, never rolled, no status (and no side fully unloaded, or its pivot pressed onto
+//! the road), where the lane takes it again. Vehicles lift in step with their group's (similar
+//! runs share a lane group): on the car's fishhook nine lanes of sixteen on average were lifted
+//! at once whenever one was. Runs with a curb, or starting outside road contact (an initial roll,
 //! an airborne release), take the scalar `f32` path from the start.
 //!
 //! Runtime dispatch: the lane loop is compiled twice, inside a `#[target_feature(enable =
@@ -29,7 +34,9 @@ use rayon::prelude::*;
 use crate::backend::{Backend, BackendError, Batch, ChunkHint};
 use crate::model::contact::{RoadLookup, RoadView, Shape};
 use crate::model::contact_lanes::{self, lane_shape, Inputs, Limits, Scratch};
-use crate::model::lane::{F32xN, Lane};
+use crate::model::lane::{F32xN, Lane, M32xN};
+use crate::model::lifted::LiftedShape;
+use crate::model::lifted_lanes;
 use crate::model::maneuver;
 use crate::model::params::Params;
 use crate::model::run::{hold_steps, run_from, run_until, step_count, step_limit, Outcome};
@@ -402,6 +409,17 @@ fn back_in_contact(n_axles: usize, st: &State<f32>) -> bool {
         && !side_off(1)
 }
 
+/// Whether a run the scalar path carries can go back into a lane in the lifted phase
+/// (`model::lifted_lanes`) after this step: lifted, never rolled, no status, and its pivot
+/// pressed onto the road at the step's start (a pivot that pulls is a possible take-off, which
+/// the lane would hand straight back).
+fn back_lifted(st: &State<f32>) -> bool {
+    st.phase() == phase::LIFTED
+        && st.status == 0.0
+        && st.rollover_t < 0.0
+        && st.pivot_normal() >= 0.0
+}
+
 /// The `f32` words of a plain-float struct (`Params<f32>`, `State<f32>`).
 fn words<T: bytemuck::Pod>(x: &T) -> &[f32] {
     bytemuck::cast_slice(std::slice::from_ref(x))
@@ -474,6 +492,8 @@ fn lanes_chunk<'a, const ROUND: bool>(
     };
     let mut job = [usize::MAX; LANES];
     let mut scratch = Scratch::<Group>::new();
+    let mut lifted_scratch = lifted_lanes::Scratch::<Group>::new();
+    let lsh = LiftedShape::from(sh);
     let finish = |out: &mut Vec<(usize, Outcome)>, j: usize, o: Outcome| {
         finished.fetch_add(1, Ordering::Relaxed);
         out.push((j, o));
@@ -550,12 +570,37 @@ fn lanes_chunk<'a, const ROUND: bool>(
     let (mut group_steps, mut live_steps, mut left) = (0u64, 0u64, 0u64);
     // Lanes whose run has been on the scalar path (it is counted once in `left`).
     let mut been_out = 0u32;
+    // Live lanes whose vehicle is in the lifted phase (the others are in road contact).
+    let mut lifted = 0u32;
     while live != 0 {
         group_steps += 1;
         live_steps += live.count_ones() as u64;
-        let flags = contact_lanes::step(&pg, sh, &inp, &lim, &mut sg, &mut scratch);
-        let leave = flags.leave.bits() & live;
-        let done = flags.done.bits() & live & !leave;
+        // Each phase's step on its own lanes, the other lanes held.
+        let (mut leave, mut done) = (0u32, 0u32);
+        let in_contact = live & !lifted;
+        if in_contact != 0 {
+            let held = M32xN::from_bits(!in_contact);
+            let flags = contact_lanes::step(&pg, sh, &inp, &lim, &mut sg, &mut scratch, held);
+            leave |= flags.leave.bits() & in_contact;
+            done |= flags.done.bits() & in_contact;
+        }
+        let in_lifted = live & lifted;
+        if in_lifted != 0 {
+            let held = M32xN::from_bits(!in_lifted);
+            let flags = lifted_lanes::step(
+                &pg,
+                &lsh,
+                &inp,
+                &lim,
+                &mut sg,
+                &mut lifted_scratch,
+                held,
+                sh.fishhook,
+            );
+            leave |= flags.leave.bits() & in_lifted;
+            done |= flags.done.bits() & in_lifted;
+        }
+        let done = done & !leave;
         let mut events = leave | done;
         while events != 0 {
             let l = events.trailing_zeros() as usize;
@@ -571,11 +616,16 @@ fn lanes_chunk<'a, const ROUND: bool>(
                 get_lane(&sg, l, &mut st);
                 let k0 = st.steps as usize;
                 match run_until(&inp.p[l], &inp.road[l], &mut st, k0, |s| {
-                    back_in_contact(sh.n_axles, s)
+                    back_in_contact(sh.n_axles, s) || back_lifted(s)
                 }) {
                     Some(o) => o,
                     None => {
                         set_lane(&mut sg, l, &st);
+                        if st.phase() == phase::LIFTED {
+                            lifted |= 1 << l;
+                        } else {
+                            lifted &= !(1 << l);
+                        }
                         continue;
                     }
                 }
@@ -585,6 +635,7 @@ fn lanes_chunk<'a, const ROUND: bool>(
             };
             finish(out, job[l], o);
             been_out &= !(1 << l);
+            lifted &= !(1 << l);
             if !fill(l, &mut pg, &mut sg, &mut lim, &mut inp, &mut job, out) {
                 live &= !(1 << l);
                 if live != 0 {

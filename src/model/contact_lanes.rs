@@ -11,7 +11,8 @@
 //! lift-off, whose rules are the scalar path's), a fixed rollover angle reached, a non-finite or
 //! diverged state, is reported in [`StepFlags::leave`], the lane's state is left as it was before
 //! that step, and the vehicle continues on the scalar path from there (back into its lane once it
-//! is in road contact again: `backend::cpu_simd`). A run with a curb takes the scalar path.
+//! is in road contact or the lifted phase again, `model::lifted_lanes`: `backend::cpu_simd`). A
+//! run with a curb takes the scalar path.
 
 use crate::model::contact::{self, Aux, RoadLookup, Shape};
 use crate::model::lane::Lane;
@@ -100,7 +101,7 @@ fn sgn1<L: Lane>(x: L) -> L {
 
 /// Eger's critical roll rate (`boundary::critical_roll_rate`).
 #[inline(always)]
-fn critical_roll_rate<L: Lane>(mass: L, inertia: L, radius: L, g: L, alpha: L) -> L {
+pub(crate) fn critical_roll_rate<L: Lane>(mass: L, inertia: L, radius: L, g: L, alpha: L) -> L {
     let (s, c) = alpha.sin_cos();
     let num = L::c(2.0) * mass * g * radius * (L::one() - c);
     let w = (num / (inertia + mass * radius * radius * s * s)).sqrt();
@@ -188,8 +189,10 @@ fn is_contact_slot(slot: usize, n: usize) -> bool {
 }
 
 /// One step of a vehicle in road contact, then the per-step bookkeeping of `run::run_one`. The
-/// new state is written only to the lanes that do not leave: lanes in `leave` keep the state from
-/// before the step, from which the caller continues them on the scalar path.
+/// new state is written only to the lanes that neither leave nor are in `held` (lanes of the
+/// group in another phase, `model::lifted_lanes`: their state is left as it is and their flags
+/// are meaningless): lanes in `leave` keep the state from before the step, from which the caller
+/// continues them on the scalar path.
 #[inline(always)]
 pub fn step<L: Lane, I: Inputs<L>>(
     p: &Params<L>,
@@ -198,6 +201,7 @@ pub fn step<L: Lane, I: Inputs<L>>(
     lim: &Limits<L>,
     st: &mut State<L>,
     w: &mut Scratch<L>,
+    held: L::Mask,
 ) -> StepFlags<L::Mask> {
     let z = L::zero();
     let n = sh.n_axles;
@@ -321,27 +325,28 @@ pub fn step<L: Lane, I: Inputs<L>>(
         *old = L::select(leave, *old, new);
     }
     // The lanes that stay take the new state.
+    let hold = leave | held;
     for i in contact_slots(n) {
-        keep_if(leave, &mut st.y[i], w.yt[i]);
+        keep_if(hold, &mut st.y[i], w.yt[i]);
     }
     for (old, new) in st.fz.iter_mut().zip(fz0) {
-        keep_if(leave, old, new);
+        keep_if(hold, old, new);
     }
-    keep_if(leave, &mut st.maneuver_stage, stage);
-    keep_if(leave, &mut st.maneuver_t_rev, t_rev);
-    keep_if(leave, &mut st.swa, swa0);
-    keep_if(leave, &mut st.ay, ay0);
-    keep_if(leave, &mut st.ltr, ltr0);
-    keep_if(leave, &mut st.margin, margin);
-    keep_if(leave, &mut st.ltr_max, ltr_max);
-    keep_if(leave, &mut st.roll_max, roll_max);
-    keep_if(leave, &mut st.ay_max, ay_max);
-    keep_if(leave, &mut st.boundary_t, boundary_t);
-    keep_if(leave, &mut st.steps, steps);
-    keep_if(leave, &mut st.t, t_new);
-    keep_if(leave, &mut st.calm_steps, calm_steps);
-    keep_if(leave, &mut st.ttr_warning_t, ttr_warning_t);
-    keep_if(leave, &mut st.lift_off_t, lift_off_t);
+    keep_if(hold, &mut st.maneuver_stage, stage);
+    keep_if(hold, &mut st.maneuver_t_rev, t_rev);
+    keep_if(hold, &mut st.swa, swa0);
+    keep_if(hold, &mut st.ay, ay0);
+    keep_if(hold, &mut st.ltr, ltr0);
+    keep_if(hold, &mut st.margin, margin);
+    keep_if(hold, &mut st.ltr_max, ltr_max);
+    keep_if(hold, &mut st.roll_max, roll_max);
+    keep_if(hold, &mut st.ay_max, ay_max);
+    keep_if(hold, &mut st.boundary_t, boundary_t);
+    keep_if(hold, &mut st.steps, steps);
+    keep_if(hold, &mut st.t, t_new);
+    keep_if(hold, &mut st.calm_steps, calm_steps);
+    keep_if(hold, &mut st.ttr_warning_t, ttr_warning_t);
+    keep_if(hold, &mut st.lift_off_t, lift_off_t);
     StepFlags { leave, done }
 }
 
@@ -482,7 +487,7 @@ mod tests {
                 crate::model::run::update_calm(&p, &mut reference);
                 crate::model::run::update_ttr(&p, &mut reference);
                 let mut lane = st;
-                let flags = step(&p, &sh, &inp, &lim, &mut lane, &mut w);
+                let flags = step(&p, &sh, &inp, &lim, &mut lane, &mut w, false);
                 if flags.leave {
                     assert!(
                         words_equal(&st, &lane),

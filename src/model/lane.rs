@@ -299,6 +299,15 @@ impl<const N: usize> M32xN<N> {
         }
         b
     }
+    /// The mask with lane `i` set where bit `i` of `b` is ([`M32xN::bits`]' inverse).
+    #[inline(always)]
+    pub fn from_bits(b: u32) -> Self {
+        let mut r = [0u32; N];
+        for i in 0..N {
+            r[i] = if (b >> i) & 1 != 0 { !0 } else { 0 };
+        }
+        M32xN(r)
+    }
     /// Lane `i`.
     #[inline(always)]
     pub fn lane(self, i: usize) -> bool {

@@ -11,6 +11,7 @@ pub mod fastmath;
 pub mod freebody;
 pub mod lane;
 pub mod lifted;
+pub mod lifted_lanes;
 pub mod maneuver;
 pub(crate) mod param_tables;
 pub mod params;

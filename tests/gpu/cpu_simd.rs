@@ -139,3 +139,156 @@ fn handing_a_run_back_in_road_contact_changes_nothing() {
         "no run came back into road contact after another phase ({runs} runs)"
     );
 }
+
+/// The reference's inputs for one vehicle, as the lane steps read them.
+struct ScalarInputs<'a> {
+    p: &'a rollsweep::model::params::Params<f64>,
+    road: rollsweep::model::contact::RoadView<'a, f64>,
+}
+
+impl rollsweep::model::contact::RoadLookup<f64> for ScalarInputs<'_> {
+    fn height_slope(&self, left: bool, x: f64) -> (f64, f64) {
+        self.road.sample(left, x)
+    }
+}
+
+impl rollsweep::model::contact_lanes::Inputs<f64> for ScalarInputs<'_> {
+    fn swa(&self, t: f64, stage: f64, t_rev: f64) -> f64 {
+        rollsweep::model::maneuver::steering_wheel_angle(self.p, t, stage, t_rev)
+    }
+}
+
+/// In `f64` the lifted phase's lane step is the reference's step to the bit: on every step of the
+/// bundled fishhook scenarios' runs that starts in the lifted phase (and could enter a lane), the
+/// lane step either leaves the state untouched for the scalar path or writes the reference's
+/// state after its step and bookkeeping, with the same end of run. Both kinds occur, with the
+/// pivot sticking and sliding.
+#[test]
+fn f64_lifted_lane_step_is_the_reference_step_bit_for_bit() {
+    use rollsweep::model::contact::{RoadView, Shape};
+    use rollsweep::model::contact_lanes::Limits;
+    use rollsweep::model::lifted::{derivs, LiftedAux, LiftedShape};
+    use rollsweep::model::lifted_lanes;
+    use rollsweep::model::maneuver;
+    use rollsweep::model::run::{
+        decided, finished, hold_steps, step_count, step_limit, update_calm, update_ttr,
+    };
+    use rollsweep::model::state::N_DYN;
+    use rollsweep::model::state::{phase, State};
+    use rollsweep::model::step::{initial_state_on_road, step};
+    let words = |s: &State<f64>| -> Vec<f64> {
+        bytemuck::cast_slice::<State<f64>, f64>(std::slice::from_ref(s)).to_vec()
+    };
+    let (mut compared, mut left, mut sliding, mut sticking) = (0usize, 0usize, 0usize, 0usize);
+    for name in [
+        "suv_fishhook.toml",
+        "passenger_car_fishhook.toml",
+        "van_fishhook.toml",
+    ] {
+        let path = scenario_cases::files()
+            .into_iter()
+            .find(|p| p.file_name().unwrap() == name)
+            .unwrap();
+        let (batch, _) = scenario_cases::scenario_batch(&path);
+        for (j, job) in batch.jobs.iter().enumerate() {
+            let road = match job.road {
+                Some(k) => RoadView {
+                    left: &batch.roads[k].left,
+                    right: &batch.roads[k].right,
+                    dx: batch.roads[k].dx_m,
+                },
+                None => RoadView::flat(),
+            };
+            let p = &job.params;
+            if p.curb_active > 0.0 {
+                continue;
+            }
+            let sh = Shape::of(p, !road.left.is_empty());
+            let lsh = LiftedShape::from(&sh);
+            let inp = ScalarInputs { p, road };
+            let (base, limit) = (step_count(p), step_limit(p));
+            let lim = Limits {
+                base: base as f64,
+                limit: limit as f64,
+                hold: hold_steps(p),
+            };
+            let mut w = lifted_lanes::Scratch::<f64>::new();
+            let mut st = initial_state_on_road(p, &road);
+            for k in 0..limit {
+                let mut reference = st;
+                step(p, &road, &mut reference);
+                update_calm(p, &mut reference);
+                update_ttr(p, &mut reference);
+                let end = finished(p, &reference) || (k + 1 >= base && decided(p, &reference));
+                if st.phase() == phase::LIFTED && st.status == 0.0 && st.rollover_t < 0.0 {
+                    let mut lane = st;
+                    let flags = lifted_lanes::step(
+                        p,
+                        &lsh,
+                        &inp,
+                        &lim,
+                        &mut lane,
+                        &mut w,
+                        false,
+                        sh.fishhook,
+                    );
+                    if flags.leave {
+                        assert!(
+                            words(&st)
+                                .iter()
+                                .zip(words(&lane))
+                                .all(|(a, b)| a.to_bits() == b.to_bits()),
+                            "{name}: job {j}, step {k}: a leaving lane's state was changed"
+                        );
+                        left += 1;
+                    } else {
+                        assert_eq!(
+                            reference.phase(),
+                            phase::LIFTED,
+                            "{name}: job {j}, step {k}"
+                        );
+                        for (i, (a, b)) in words(&reference).iter().zip(&words(&lane)).enumerate() {
+                            assert!(
+                                a.to_bits() == b.to_bits() || (*a == 0.0 && *b == 0.0),
+                                "{name}: job {j}, step {k}: state word {i}: {a} vs {b}"
+                            );
+                        }
+                        assert_eq!(flags.done, end, "{name}: job {j}, step {k}: end of run");
+                        compared += 1;
+                        // The pivot's mode at the step's start (the hinge or sliding).
+                        let swa = maneuver::steering_wheel_angle(
+                            p,
+                            st.t,
+                            st.maneuver_stage,
+                            st.maneuver_t_rev,
+                        );
+                        let mut aux = LiftedAux::default();
+                        let mut dy = [0.0; N_DYN];
+                        let delta1 = maneuver::road_wheel_angle(p, swa);
+                        derivs(p, &st, &st.y, delta1, st.contact_v0[7], &mut dy, &mut aux);
+                        if aux.stick > 0.0 {
+                            sticking += 1;
+                        } else {
+                            sliding += 1;
+                        }
+                    }
+                }
+                st = reference;
+                if end {
+                    break;
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{compared} lifted lane steps equal ({sticking} sticking, {sliding} sliding), {left} left"
+    );
+    assert!(
+        compared > 1000 && left > 0,
+        "{compared} compared, {left} left"
+    );
+    assert!(
+        sticking > 0 && sliding > 0,
+        "{sticking} sticking, {sliding} sliding"
+    );
+}
