@@ -284,13 +284,15 @@ fn the_private_memory_count_is_the_struct_sizes() {
     vars.sort();
     // Besides the parameters, the road entry and the state: the by-products of the last
     // evaluation (`evaluate` in step.wgsl keeps them for `record_evaluation`): the steering, the
-    // contact phase's `Aux`, the lifted phase's `LiftedAux`, the free body's a_y.
+    // contact phase's `Aux`, the lifted phase's `LiftedAux` and the curb approach speed it was
+    // evaluated with (the lifted switch reads its Painlevé flag), the free body's a_y.
     assert_eq!(
         vars,
         vec![
             ("EV_AUX", 4 * (N_FZ + 4)),
+            ("EV_CURB_V0", 4),
             ("EV_FB_AY", 4),
-            ("EV_LAUX", 4 * (MAX_AXLES + 7)),
+            ("EV_LAUX", 4 * (MAX_AXLES + 6)),
             ("EV_SWA", 4),
             ("P", std::mem::size_of::<Params<f32>>()),
             ("ROAD", std::mem::size_of::<RoadEntry>()),
@@ -334,8 +336,9 @@ fn the_kernel_reading_parameters_in_place_validates_and_keeps_no_parameter_copy(
         vars,
         vec![
             ("EV_AUX", 4 * (N_FZ + 4)),
+            ("EV_CURB_V0", 4),
             ("EV_FB_AY", 4),
-            ("EV_LAUX", 4 * (MAX_AXLES + 7)),
+            ("EV_LAUX", 4 * (MAX_AXLES + 6)),
             ("EV_SWA", 4),
             ("ROAD", std::mem::size_of::<RoadEntry>()),
             ("VID", 4),
