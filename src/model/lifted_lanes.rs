@@ -68,6 +68,7 @@ fn keep_if<L: Lane>(hold: L::Mask, old: &mut L, new: L) {
 /// meaningless); lanes in `leave` keep the state from before the step, from which the caller
 /// continues them on the scalar path.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub fn step<L: Lane, I: Inputs<L>>(
     p: &Params<L>,
     sh: &LiftedShape,
