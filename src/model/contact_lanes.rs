@@ -188,6 +188,88 @@ fn is_contact_slot(slot: usize, n: usize) -> bool {
     slot <= PID_F || (AXLE0..AXLE0 + PER_AXLE * n).contains(&slot)
 }
 
+/// `*old = new` in the lanes not in `hold`. A plain function, not a closure: a closure was
+/// compiled out of line (outside the AVX2 function, its vectors passed through memory) and
+/// called once per slot per step.
+#[inline(always)]
+pub(crate) fn keep_if<L: Lane>(hold: L::Mask, old: &mut L, new: L) {
+    *old = L::select(hold, *old, new);
+}
+
+/// What a lane step of either phase (this module's, `model::lifted_lanes`) hands to the
+/// bookkeeping they share.
+pub(crate) struct Record<L> {
+    /// The fishhook's stage and reversal time after `step::update_maneuver`.
+    pub stage: L,
+    pub t_rev: L,
+    /// The start-of-step evaluation's steering-wheel angle, lateral acceleration, LTR, boundary
+    /// margin and body roll (`step::evaluate` with `record`).
+    pub swa: L,
+    pub ay: L,
+    pub ltr: L,
+    pub margin: L,
+    pub roll: L,
+    /// Calm steps after this step (`run::update_calm`).
+    pub calm_steps: L,
+    /// Body roll and roll rate of the new state (`run::update_ttr`).
+    pub roll_new: L,
+    pub rate_new: L,
+}
+
+/// The bookkeeping of a lane step that both phases share: `step::record_common`, the step count
+/// and clock, `run::update_ttr` (the time to rollover with the roll rate held,
+/// `run::time_to_rollover`) and `run::run_one`'s end (decided at or after t_end — calm long
+/// enough — or the step limit), written to the lanes not in `hold`. Returns whether the run is
+/// over after this step.
+#[inline(always)]
+pub(crate) fn record_and_count<L: Lane>(
+    p: &Params<L>,
+    lim: &Limits<L>,
+    st: &mut State<L>,
+    r: &Record<L>,
+    hold: L::Mask,
+) -> L::Mask {
+    let z = L::zero();
+    let t = st.t;
+    let ltr_max = st.ltr_max.max(r.ltr.abs());
+    let roll_max = st.roll_max.max(r.roll.abs());
+    let ay_max = st.ay_max.max(r.ay.abs());
+    let boundary_t = L::select(st.boundary_t.lt(z) & r.margin.lt(z), t, st.boundary_t);
+    let steps = st.steps + L::one();
+    let t_new = steps * p.dt_s;
+    let threshold = L::select(
+        p.rollover_angle_rad.gt(z),
+        p.rollover_angle_rad,
+        p.tip_angle_rad,
+    );
+    let (roll, rate) = (r.roll_new, r.rate_new);
+    let a = roll.abs();
+    let toward = L::select(roll.ge(z), rate, -rate);
+    let ttr = L::select(
+        a.ge(threshold),
+        z,
+        L::select(toward.gt(z), (threshold - a) / toward, L::c(-1.0)),
+    );
+    let warn = st.ttr_warning_t.lt(z) & ttr.ge(z) & ttr.lt(p.ttr_warning_s);
+    let ttr_warning_t = L::select(warn, t_new, st.ttr_warning_t);
+    let done = (steps.ge(lim.base) & r.calm_steps.ge(lim.hold)) | steps.ge(lim.limit);
+    keep_if(hold, &mut st.maneuver_stage, r.stage);
+    keep_if(hold, &mut st.maneuver_t_rev, r.t_rev);
+    keep_if(hold, &mut st.swa, r.swa);
+    keep_if(hold, &mut st.ay, r.ay);
+    keep_if(hold, &mut st.ltr, r.ltr);
+    keep_if(hold, &mut st.margin, r.margin);
+    keep_if(hold, &mut st.ltr_max, ltr_max);
+    keep_if(hold, &mut st.roll_max, roll_max);
+    keep_if(hold, &mut st.ay_max, ay_max);
+    keep_if(hold, &mut st.boundary_t, boundary_t);
+    keep_if(hold, &mut st.steps, steps);
+    keep_if(hold, &mut st.t, t_new);
+    keep_if(hold, &mut st.calm_steps, r.calm_steps);
+    keep_if(hold, &mut st.ttr_warning_t, ttr_warning_t);
+    done
+}
+
 /// One step of a vehicle in road contact, then the per-step bookkeeping of `run::run_one`. The
 /// new state is written only to the lanes that neither leave nor are in `held` (lanes of the
 /// group in another phase, `model::lifted_lanes`: their state is left as it is and their flags
@@ -291,61 +373,31 @@ pub fn step<L: Lane, I: Inputs<L>>(
         diverged = diverged | v.abs().gt(L::c(bound));
     }
     leave = leave | !finite | diverged;
-    let ltr_max = st.ltr_max.max(ltr0.abs());
-    let roll_max = st.roll_max.max(st.y[PHI].abs());
-    let ay_max = st.ay_max.max(ay0.abs());
-    let boundary_t = L::select(st.boundary_t.lt(z) & margin.lt(z), t, st.boundary_t);
-    let steps = st.steps + L::one();
-    let t_new = steps * dt;
     // run::update_calm (phase: contact)
     let (roll, rate) = (w.yt[PHI], w.yt[PHI_D]);
     let calm = margin.ge(z) & rate.abs().lt(p.settle_roll_rate_rps);
     let calm_steps = L::select(calm, st.calm_steps + L::one(), z);
-    // run::update_ttr: the time to rollover with the roll rate held (`run::time_to_rollover`).
-    let threshold = L::select(
-        p.rollover_angle_rad.gt(z),
-        p.rollover_angle_rad,
-        p.tip_angle_rad,
-    );
-    let a = roll.abs();
-    let toward = L::select(roll.ge(z), rate, -rate);
-    let ttr = L::select(
-        a.ge(threshold),
-        z,
-        L::select(toward.gt(z), (threshold - a) / toward, L::c(-1.0)),
-    );
-    let warn = st.ttr_warning_t.lt(z) & ttr.ge(z) & ttr.lt(p.ttr_warning_s);
-    let ttr_warning_t = L::select(warn, t_new, st.ttr_warning_t);
-    // run::run_one's end: decided at or after t_end (calm long enough), or the step limit.
-    let done = (steps.ge(lim.base) & calm_steps.ge(lim.hold)) | steps.ge(lim.limit);
-    // A plain function, not a closure: the closure was compiled out of line (outside the AVX2
-    // function, its vectors passed through memory) and called once per slot per step.
-    #[inline(always)]
-    fn keep_if<L: Lane>(leave: L::Mask, old: &mut L, new: L) {
-        *old = L::select(leave, *old, new);
-    }
+    let rec = Record {
+        stage,
+        t_rev,
+        swa: swa0,
+        ay: ay0,
+        ltr: ltr0,
+        margin,
+        roll: st.y[PHI],
+        calm_steps,
+        roll_new: roll,
+        rate_new: rate,
+    };
     // The lanes that stay take the new state.
     let hold = leave | held;
+    let done = record_and_count(p, lim, st, &rec, hold);
     for i in contact_slots(n) {
         keep_if(hold, &mut st.y[i], w.yt[i]);
     }
     for (old, new) in st.fz.iter_mut().zip(fz0) {
         keep_if(hold, old, new);
     }
-    keep_if(hold, &mut st.maneuver_stage, stage);
-    keep_if(hold, &mut st.maneuver_t_rev, t_rev);
-    keep_if(hold, &mut st.swa, swa0);
-    keep_if(hold, &mut st.ay, ay0);
-    keep_if(hold, &mut st.ltr, ltr0);
-    keep_if(hold, &mut st.margin, margin);
-    keep_if(hold, &mut st.ltr_max, ltr_max);
-    keep_if(hold, &mut st.roll_max, roll_max);
-    keep_if(hold, &mut st.ay_max, ay_max);
-    keep_if(hold, &mut st.boundary_t, boundary_t);
-    keep_if(hold, &mut st.steps, steps);
-    keep_if(hold, &mut st.t, t_new);
-    keep_if(hold, &mut st.calm_steps, calm_steps);
-    keep_if(hold, &mut st.ttr_warning_t, ttr_warning_t);
     keep_if(hold, &mut st.lift_off_t, lift_off_t);
     StepFlags { leave, done }
 }

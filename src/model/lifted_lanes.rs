@@ -13,7 +13,9 @@
 //! that pulls (N < 0: a possible take-off), a touch-down (α ≥ α_td while falling back), a
 //! non-finite or diverged state. Runs with a curb never reach the lanes.
 
-use crate::model::contact_lanes::{critical_roll_rate, Inputs, Limits, StepFlags};
+use crate::model::contact_lanes::{
+    critical_roll_rate, keep_if, record_and_count, Inputs, Limits, Record, StepFlags,
+};
 use crate::model::lane::Lane;
 use crate::model::lifted::{self, CurbTerms, LiftedAux, LiftedShape};
 use crate::model::params::{Params, MAX_AXLES};
@@ -55,11 +57,6 @@ impl<L: Lane> Default for Scratch<L> {
     fn default() -> Self {
         Self::new()
     }
-}
-
-#[inline(always)]
-fn keep_if<L: Lane>(hold: L::Mask, old: &mut L, new: L) {
-    *old = L::select(hold, *old, new);
 }
 
 /// One step of a vehicle in the lifted phase, then the per-step bookkeeping of `run::run_one`.
@@ -159,35 +156,6 @@ pub fn step<L: Lane, I: Inputs<L>>(
         diverged = diverged | w.yt[slot].abs().gt(L::c(bound));
     }
     leave = leave | !finite | diverged;
-    // The record's bookkeeping (`step::record_common`): the LTR of a lifted vehicle is ±1.
-    let ltr0 = s;
-    let ltr_max = st.ltr_max.max(ltr0.abs());
-    let roll_max = st.roll_max.max(roll0.abs());
-    let ay_max = st.ay_max.max(ay0.abs());
-    let boundary_t = L::select(st.boundary_t.lt(z) & margin.lt(z), t, st.boundary_t);
-    let steps = st.steps + L::one();
-    let t_new = steps * dt;
-    // run::update_calm: never calm out of road contact.
-    let calm_steps = z;
-    // run::update_ttr at the new state.
-    let roll = st.pivot_body_roll0 + s * (st.pivot_alpha0 - w.yt[ALPHA]);
-    let rate = -s * w.yt[ALPHA_D];
-    let threshold = L::select(
-        p.rollover_angle_rad.gt(z),
-        p.rollover_angle_rad,
-        p.tip_angle_rad,
-    );
-    let a = roll.abs();
-    let toward = L::select(roll.ge(z), rate, -rate);
-    let ttr = L::select(
-        a.ge(threshold),
-        z,
-        L::select(toward.gt(z), (threshold - a) / toward, L::c(-1.0)),
-    );
-    let warn = st.ttr_warning_t.lt(z) & ttr.ge(z) & ttr.lt(p.ttr_warning_s);
-    let ttr_warning_t = L::select(warn, t_new, st.ttr_warning_t);
-    // run::run_one's end: at or after t_end only when calm (never here), or the step limit.
-    let done = (steps.ge(lim.base) & calm_steps.ge(lim.hold)) | steps.ge(lim.limit);
     // The lanes that stay take the new state.
     let hold = leave | held;
     for i in 0..N_DYN {
@@ -200,22 +168,23 @@ pub fn step<L: Lane, I: Inputs<L>>(
         keep_if(hold, &mut st.fz[2 * i], l);
         keep_if(hold, &mut st.fz[2 * i + 1], r);
     }
-    keep_if(hold, &mut st.maneuver_stage, stage);
-    keep_if(hold, &mut st.maneuver_t_rev, t_rev);
-    keep_if(hold, &mut st.swa, swa0);
-    keep_if(hold, &mut st.ay, ay0);
-    keep_if(hold, &mut st.ltr, ltr0);
-    keep_if(hold, &mut st.margin, margin);
     // `y_normal_store`, and `store_curb_approach` without a curb.
     keep_if(hold, &mut st._pad[0], normal0);
     keep_if(hold, &mut st.contact_v0[7], z);
-    keep_if(hold, &mut st.ltr_max, ltr_max);
-    keep_if(hold, &mut st.roll_max, roll_max);
-    keep_if(hold, &mut st.ay_max, ay_max);
-    keep_if(hold, &mut st.boundary_t, boundary_t);
-    keep_if(hold, &mut st.steps, steps);
-    keep_if(hold, &mut st.t, t_new);
-    keep_if(hold, &mut st.calm_steps, calm_steps);
-    keep_if(hold, &mut st.ttr_warning_t, ttr_warning_t);
+    // The LTR of a lifted vehicle is ±1; never calm out of road contact (`run::update_calm`);
+    // the time to rollover from the rigid rotation's roll and rate at the new state.
+    let rec = Record {
+        stage,
+        t_rev,
+        swa: swa0,
+        ay: ay0,
+        ltr: s,
+        margin,
+        roll: roll0,
+        calm_steps: z,
+        roll_new: st.pivot_body_roll0 + s * (st.pivot_alpha0 - w.yt[ALPHA]),
+        rate_new: -s * w.yt[ALPHA_D],
+    };
+    let done = record_and_count(p, lim, st, &rec, hold);
     StepFlags { leave, done }
 }
