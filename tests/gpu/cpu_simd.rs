@@ -95,28 +95,41 @@ fn simd_outcomes_do_not_depend_on_lane_thread_or_instruction_set() {
 /// contact and continued from the state it was handed back with ends with exactly `run_from`'s
 /// outcome (f64, to the bit) — on the bundled scenarios whose runs lift, take off and land
 /// (`jeep_launch`, `suv_fishhook`), so runs go back into road contact after other phases.
+/// The batch of the bundled scenario file `name` (one run per cell).
+fn bundled_batch(name: &str) -> Batch {
+    let path = scenario_cases::files()
+        .into_iter()
+        .find(|p| p.file_name().unwrap() == name)
+        .unwrap();
+    scenario_cases::scenario_batch(&path).0
+}
+
+/// The road a job of `batch` runs on, as the scalar path reads it.
+fn road_of<'a>(
+    batch: &'a Batch,
+    job: &rollsweep::backend::Job,
+) -> rollsweep::model::contact::RoadView<'a, f64> {
+    use rollsweep::model::contact::RoadView;
+    match job.road {
+        Some(k) => RoadView {
+            left: &batch.roads[k].left,
+            right: &batch.roads[k].right,
+            dx: batch.roads[k].dx_m,
+        },
+        None => RoadView::flat(),
+    }
+}
+
 #[test]
 fn handing_a_run_back_in_road_contact_changes_nothing() {
-    use rollsweep::model::contact::RoadView;
     use rollsweep::model::run::{run_from, run_until};
     use rollsweep::model::state::phase;
     use rollsweep::model::step::initial_state_on_road;
     let (mut runs, mut back_after_other_phase) = (0, 0);
     for name in ["jeep_launch.toml", "suv_fishhook.toml"] {
-        let path = scenario_cases::files()
-            .into_iter()
-            .find(|p| p.file_name().unwrap() == name)
-            .unwrap();
-        let (batch, _) = scenario_cases::scenario_batch(&path);
+        let batch = bundled_batch(name);
         for (j, job) in batch.jobs.iter().enumerate() {
-            let road = match job.road {
-                Some(k) => RoadView {
-                    left: &batch.roads[k].left,
-                    right: &batch.roads[k].right,
-                    dx: batch.roads[k].dx_m,
-                },
-                None => RoadView::flat(),
-            };
+            let road = road_of(&batch, job);
             let p = &job.params;
             let start = initial_state_on_road(p, &road);
             let want = format!("{:?}", run_from(p, &road, start, 0));
@@ -165,7 +178,7 @@ impl rollsweep::model::contact_lanes::Inputs<f64> for ScalarInputs<'_> {
 /// pivot sticking and sliding.
 #[test]
 fn f64_lifted_lane_step_is_the_reference_step_bit_for_bit() {
-    use rollsweep::model::contact::{RoadView, Shape};
+    use rollsweep::model::contact::Shape;
     use rollsweep::model::contact_lanes::Limits;
     use rollsweep::model::lifted::{derivs, LiftedAux, LiftedShape};
     use rollsweep::model::lifted_lanes;
@@ -185,20 +198,9 @@ fn f64_lifted_lane_step_is_the_reference_step_bit_for_bit() {
         "passenger_car_fishhook.toml",
         "van_fishhook.toml",
     ] {
-        let path = scenario_cases::files()
-            .into_iter()
-            .find(|p| p.file_name().unwrap() == name)
-            .unwrap();
-        let (batch, _) = scenario_cases::scenario_batch(&path);
+        let batch = bundled_batch(name);
         for (j, job) in batch.jobs.iter().enumerate() {
-            let road = match job.road {
-                Some(k) => RoadView {
-                    left: &batch.roads[k].left,
-                    right: &batch.roads[k].right,
-                    dx: batch.roads[k].dx_m,
-                },
-                None => RoadView::flat(),
-            };
+            let road = road_of(&batch, job);
             let p = &job.params;
             if p.curb_active > 0.0 {
                 continue;
