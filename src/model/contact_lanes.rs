@@ -58,32 +58,41 @@ pub struct Limits<L> {
 }
 
 /// The step's working memory (the four RK4 slopes, the stage state, the derivatives' side
-/// outputs), kept by the caller across steps: a step neither allocates nor clears it (every slot
-/// it reads it has written first).
+/// outputs `A`: this phase's [`Aux`], the lifted phase's in `model::lifted_lanes`), kept by the
+/// caller across steps: a step neither allocates nor clears it (every slot it reads it has
+/// written first, or — the lifted phase's — left at the zero it starts as).
 #[derive(Clone, Copy, Debug)]
-pub struct Scratch<L> {
-    k: [[L; N_DYN]; 4],
-    yt: [L; N_DYN],
-    aux: Aux<L>,
+pub struct Scratch<L, A = Aux<L>> {
+    pub(crate) k: [[L; N_DYN]; 4],
+    pub(crate) yt: [L; N_DYN],
+    pub(crate) aux: A,
+}
+
+impl<L: Lane, A> Scratch<L, A> {
+    /// Zero slopes and stage state, with the side outputs `aux`.
+    pub(crate) fn with_aux(aux: A) -> Self {
+        let z = L::zero();
+        Scratch {
+            k: [[z; N_DYN]; 4],
+            yt: [z; N_DYN],
+            aux,
+        }
+    }
 }
 
 impl<L: Lane> Scratch<L> {
     pub fn new() -> Self {
         let z = L::zero();
-        Scratch {
-            k: [[z; N_DYN]; 4],
-            yt: [z; N_DYN],
-            aux: Aux {
-                fz: [z; 2 * MAX_AXLES],
-                ay: z,
-                ltr: z,
-                curb_depth: z,
-                curb_rate: z,
-                curb_force: z,
-                sc_body: (z, z),
-                sc_axle: [(z, z); MAX_AXLES],
-            },
-        }
+        Scratch::with_aux(Aux {
+            fz: [z; 2 * MAX_AXLES],
+            ay: z,
+            ltr: z,
+            curb_depth: z,
+            curb_rate: z,
+            curb_force: z,
+            sc_body: (z, z),
+            sc_axle: [(z, z); MAX_AXLES],
+        })
     }
 }
 
@@ -523,7 +532,7 @@ mod tests {
                 RoadView::flat()
             };
             let sh = lane_shape(&p, rough).unwrap();
-            let mut w = Scratch::new();
+            let mut w = Scratch::<f64>::new();
             let inp = Scalar { p: &p, road };
             let lim = Limits {
                 base: crate::model::run::step_count(&p) as f64,

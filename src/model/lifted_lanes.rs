@@ -14,7 +14,7 @@
 //! non-finite or diverged state. Runs with a curb never reach the lanes.
 
 use crate::model::contact_lanes::{
-    critical_roll_rate, keep_if, record_and_count, Inputs, Limits, Record, StepFlags,
+    self, critical_roll_rate, keep_if, record_and_count, Inputs, Limits, Record, StepFlags,
 };
 use crate::model::lane::Lane;
 use crate::model::lifted::{self, CurbTerms, LiftedAux, LiftedShape};
@@ -23,33 +23,24 @@ use crate::model::sanity::BOUNDS;
 use crate::model::state::slot::*;
 use crate::model::state::{State, N_DYN};
 
-/// The step's working memory (the four RK4 slopes, the stage state, the derivatives' side
-/// outputs), kept by the caller across steps. The lifted equations write the lifted slots of a
-/// slope and no other, so the other slots stay the zeros they start as — the reference's zeroed
-/// derivative (`step::evaluate`) — and every slot is integrated as the reference integrates it.
-#[derive(Clone, Copy, Debug)]
-pub struct Scratch<L> {
-    k: [[L; N_DYN]; 4],
-    yt: [L; N_DYN],
-    aux: LiftedAux<L>,
-}
+/// The step's working memory ([`contact_lanes::Scratch`] with the lifted phase's side outputs).
+/// The lifted equations write the lifted slots of a slope and no other, so the other slots stay
+/// the zeros they start as — the reference's zeroed derivative (`step::evaluate`) — and every
+/// slot is integrated as the reference integrates it.
+pub type Scratch<L> = contact_lanes::Scratch<L, LiftedAux<L>>;
 
 impl<L: Lane> Scratch<L> {
     pub fn new() -> Self {
         let z = L::zero();
-        Scratch {
-            k: [[z; N_DYN]; 4],
-            yt: [z; N_DYN],
-            aux: LiftedAux {
-                normal: z,
-                ay: z,
-                fz_axle: [z; MAX_AXLES],
-                curb_depth: z,
-                curb_rate: z,
-                stick: z,
-                painleve: z,
-            },
-        }
+        Scratch::with_aux(LiftedAux {
+            normal: z,
+            ay: z,
+            fz_axle: [z; MAX_AXLES],
+            curb_depth: z,
+            curb_rate: z,
+            stick: z,
+            painleve: z,
+        })
     }
 }
 
