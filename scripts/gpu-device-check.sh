@@ -67,6 +67,10 @@ cat "$OUT/bench_sweep.out"
 ROLLSWEEP_GPU_PARAMS=storage step bench_params_storage "$BIN" bench --backend gpu \
   --vehicles "$SWEEP_VEH" --time "$SWEEP_T" --workgroup-size "$SWEEP_WG" --repeats 2
 cat "$OUT/bench_params_storage.out"
+# The whole kernel stepping every vehicle (no contact kernel), against the default's rows above.
+ROLLSWEEP_GPU_CONTACT=off step bench_whole_kernel "$BIN" bench --backend gpu \
+  --vehicles "$SWEEP_VEH" --time "$SWEEP_T" --repeats 2
+cat "$OUT/bench_whole_kernel.out"
 if [ "$QUICK" = 1 ]; then
   step run_cpu "$BIN" run "$S" --backend cpu --samples "$SAMPLES_RUN" --out "$OUT/run_cpu" --quiet
 fi

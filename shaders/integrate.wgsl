@@ -28,12 +28,17 @@ struct Control {
 
 // Steps done and most steps to do (to t_end and the longest continuation), trace rows written,
 // and the steps to t_end (from there a decided run stops) of one vehicle. A finished vehicle has
-// `done = total`.
+// `done = total`. `mode`: which kernel steps it (MODE_CONTACT, MODE_WHOLE); `hold`: the whole
+// kernel keeps it until that step; `handovers`: changes of kernel so far (`layout::Counter`).
 struct Counter {
     done: u32,
     total: u32,
     rows: u32,
     base: u32,
+    mode: u32,
+    hold: u32,
+    handovers: u32,
+    _pad: u32,
 }
 
 @group(0) @binding(0) var<uniform> control: Control;
@@ -180,6 +185,29 @@ fn loop_budget_left() -> bool {
 // mask, taken or not, so the untaken copy cost as much as the step itself).
 override TRACING: bool = false;
 
+// Gives the vehicle to the other kernel from step `k` on: the contact kernel's to the whole
+// kernel, which keeps it at least WHOLE_KERNEL_HOLD steps; the whole kernel's back.
+fn hand_over(c: ptr<function, Counter>, k: u32) {
+    if CONTACT_ONLY {
+        (*c).mode = MODE_WHOLE;
+        (*c).hold = k + WHOLE_KERNEL_HOLD;
+    } else {
+        (*c).mode = MODE_CONTACT;
+    }
+    (*c).handovers = (*c).handovers + 1u;
+}
+
+// Two kernels share a batch (the host dispatches them in turn, the contact kernel first): the
+// contact kernel (`CONTACT_ONLY`, built from the module with every marked loop written out) steps
+// the vehicles in road contact — almost all steps of a sweep — with nothing else live in it, and
+// the whole kernel steps the others. A SIMD software driver (lavapipe) runs every branch of a
+// kernel under a lane mask and keeps in memory every private array some code indexes with a
+// variable, so the rare phases, left out, cost the contact steps nothing. A step that switches
+// out of road contact is undone by the contact kernel and redone by the whole one, which keeps
+// the vehicle until it starts a step in road contact at least WHOLE_KERNEL_HOLD steps after the
+// switch and after its last step out of contact. Which kernel takes a step depends only on the
+// run's own states, never on dispatch or chunk boundaries. A vehicle the host gives the whole
+// kernel throughout (a trace, `ROLLSWEEP_GPU_CONTACT=off`) has `hold` = 0xffffffff.
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     let vid = gid.x;
@@ -187,7 +215,7 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     var c = counters[vid];
-    if c.done >= c.total {
+    if c.done >= c.total || (c.mode == MODE_CONTACT) != CONTACT_ONLY {
         return;
     }
     let tracing = TRACING && vid == control.trace_vehicle;
@@ -197,9 +225,17 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     let end = c.done + min(control.k_steps, c.total - c.done);
     let every = max(control.trace_every, 1u);
     for (var k = c.done; k < end; k++) {
+        let in_contact = st_phase() == PHASE_CONTACT;
+        if (CONTACT_ONLY && !in_contact) || (!CONTACT_ONLY && in_contact && k >= c.hold) {
+            // The other kernel's step (the contact kernel only ever holds vehicles in road
+            // contact; the check keeps it so).
+            hand_over(&c, k);
+            break;
+        }
         let before = st;
         let rows_before = c.rows;
         let kin = kinematics();
+        HANDED_OVER = false;
         step();
         if tracing && u32(before.steps) % every == 0u {
             write_trace_row(c.rows, kin);
@@ -224,11 +260,22 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
             }
             st = fin;
         }
+        if CONTACT_ONLY && HANDED_OVER {
+            // The step (or a trace's final-row evaluation) switches out of road contact: undone,
+            // the whole kernel's.
+            st = before;
+            c.rows = rows_before;
+            hand_over(&c, k);
+            break;
+        }
         if !loop_budget_left() {
             // Cut short by the loop limit: undo this step; the next dispatch redoes it.
             st = before;
             c.rows = rows_before;
             break;
+        }
+        if !CONTACT_ONLY && st_phase() != PHASE_CONTACT {
+            c.hold = max(c.hold, k + 1u + WHOLE_KERNEL_HOLD);
         }
         c.done = k + 1u;
         if ends {

@@ -20,6 +20,11 @@ var<private> P: Params;
 // per-axle loop into one the driver can unroll.
 override AXLES: u32 = 0u;
 
+// Whether this pipeline is the contact kernel (`integrate.wgsl`): only the road-contact phase is
+// live in it — every other phase's code is constant-false and compiled out — and a vehicle about
+// to leave road contact is handed to the whole kernel (false, the default) for that step.
+override CONTACT_ONLY: bool = false;
+
 // `Params::axle_count`: the number of axles as an index bound (`n_axles as usize`; the scenario
 // layer keeps it within MAX_AXLES, the `min` only keeps a broken block inside the arrays).
 fn axle_count() -> u32 {

@@ -49,6 +49,9 @@ fn rigid_view(y: Dyn, s: f32) -> RigidView {
     var y_p = 0.0;
     var v_p = y[S_V];
     let w_tot = P.total_weight_n;
+    // The loops of the contact kernel's path are written out by shader.rs (`unroll_loops_to`):
+    // every index of a private array a constant, the arrays kept in registers.
+    // @unroll(AXLES)
     for (var i = 0u; i < n; i++) {
         let a = P.axles[i];
         let phu = y[s_phiu(i)];
@@ -73,6 +76,7 @@ fn rigid_view(y: Dyn, s: f32) -> RigidView {
     var zg = 0.0;
     var vyg = 0.0;
     var vzg = 0.0;
+    // @unroll(AXLES+1)
     for (var b = 0u; b < n + 1u; b++) {
         yg = yg + bm[b] * by[b];
         zg = zg + bm[b] * bz[b];
@@ -86,6 +90,7 @@ fn rigid_view(y: Dyn, s: f32) -> RigidView {
     var theta = 0.0;
     var h_p = 0.0;
     var h_g = 0.0;
+    // @unroll(AXLES+1)
     for (var b = 0u; b < n + 1u; b++) {
         let dyg = by[b] - yg;
         let dzg = bz[b] - zg;
@@ -230,19 +235,27 @@ var<private> EV_LAUX: LiftedAux;
 var<private> EV_CURB_V0: f32;
 var<private> EV_FB_AY: f32;
 
+// `evaluate` in road contact.
+fn evaluate_contact(y: Dyn, delta1: f32, curb_v0: f32) -> Dyn {
+    var aux: Aux;
+    let dy = contact_derivs(y, delta1, curb_v0, &aux);
+    EV_AUX = aux;
+    return dy;
+}
+
 // `evaluate`: the derivatives of the current phase at (t, y); keeps their by-products for
-// `record_evaluation`.
+// `record_evaluation`. The contact kernel (`CONTACT_ONLY`) runs in road contact only.
 fn evaluate(t: f32, y: Dyn) -> Dyn {
     let swa = steering_wheel_angle(t, st.maneuver_stage, st.maneuver_t_rev);
     EV_SWA = swa;
     let delta1 = road_wheel_angle(swa);
     let curb_v0 = st.contact_v0[7];
+    if CONTACT_ONLY {
+        return evaluate_contact(y, delta1, curb_v0);
+    }
     switch st_phase() {
         case PHASE_CONTACT: {
-            var aux: Aux;
-            let dy = contact_derivs(y, delta1, curb_v0, &aux);
-            EV_AUX = aux;
-            return dy;
+            return evaluate_contact(y, delta1, curb_v0);
         }
         case PHASE_LIFTED: {
             var aux: LiftedAux;
@@ -260,34 +273,44 @@ fn evaluate(t: f32, y: Dyn) -> Dyn {
     }
 }
 
+// The recording of a start-of-step evaluation in road contact.
+fn record_contact(t: f32, y: Dyn, swa: f32) {
+    let aux = EV_AUX;
+    st.swa = swa;
+    st.ay = aux.ay;
+    st.ltr = aux.ltr;
+    st.fz = aux.fz;
+    store_curb_approach(aux.curb_depth, aux.curb_rate);
+    let n = axle_count();
+    if st.lift_off_t < 0.0 {
+        var any_off = false;
+        // @unroll(2*AXLES)
+        for (var k = 0u; k < 2u * n; k++) {
+            any_off = any_off || aux.fz[k] <= 0.0;
+        }
+        if any_off {
+            st.lift_off_t = t;
+        }
+    }
+    let s = select(-1.0, 1.0, y[S_PHI] >= 0.0);
+    let rv = rigid_view(y, s);
+    let wc = critical_roll_rate(P.total_mass_kg, rv.theta, rv.r, P.gravity_mps2, rv.alpha);
+    record_common(t, y[S_PHI], wc + rv.alpha_d);
+}
+
 // The recording half of the Rust `evaluate` with `record`: the run's outcomes and trace fields
 // from the start-of-step evaluation at (t, y) (just made by `evaluate`). Kept out of the stage
 // loop of `step`, which runs it once (a SIMD software driver runs every branch of that loop on
 // each of its four trips).
 fn record_evaluation(t: f32, y: Dyn) {
     let swa = EV_SWA;
+    if CONTACT_ONLY {
+        record_contact(t, y, swa);
+        return;
+    }
     switch st_phase() {
         case PHASE_CONTACT: {
-            let aux = EV_AUX;
-            st.swa = swa;
-            st.ay = aux.ay;
-            st.ltr = aux.ltr;
-            st.fz = aux.fz;
-            store_curb_approach(aux.curb_depth, aux.curb_rate);
-            let n = axle_count();
-            if st.lift_off_t < 0.0 {
-                var any_off = false;
-                for (var k = 0u; k < 2u * n; k++) {
-                    any_off = any_off || aux.fz[k] <= 0.0;
-                }
-                if any_off {
-                    st.lift_off_t = t;
-                }
-            }
-            let s = select(-1.0, 1.0, y[S_PHI] >= 0.0);
-            let rv = rigid_view(y, s);
-            let wc = critical_roll_rate(P.total_mass_kg, rv.theta, rv.r, P.gravity_mps2, rv.alpha);
-            record_common(t, y[S_PHI], wc + rv.alpha_d);
+            record_contact(t, y, swa);
         }
         case PHASE_LIFTED: {
             let aux = EV_LAUX;
@@ -691,6 +714,74 @@ fn switch_lifted_or_airborne(t: f32, fixed_angle: bool) -> bool {
     return false;
 }
 
+// What `switch_phase` does to a vehicle in road contact (`contact_switch`).
+const CS_NONE: u32 = 0u;
+const CS_ROLLED: u32 = 1u;
+const CS_AIRBORNE: u32 = 2u;
+const CS_LIFT: u32 = 3u;
+
+// The switch out of road contact the start-of-step evaluation calls for, decided as the Rust
+// `switch_phase` decides it, with the side `s` and the rigid view about it the switch applies.
+// The contact kernel only asks whether there is one (it hands the step to the whole kernel).
+struct ContactSwitch {
+    kind: u32,
+    s: f32,
+    rv: RigidView,
+}
+
+fn contact_switch(fixed_angle: bool) -> ContactSwitch {
+    var none: ContactSwitch;
+    none.kind = CS_NONE;
+    let n = axle_count();
+    var left_up = true;
+    var right_up = true;
+    // A side is off when every tire of it carries no load and is clear of the road.
+    // @unroll(AXLES)
+    for (var i = 0u; i < n; i++) {
+        left_up = left_up && st.fz[2u * i] <= 0.0 && tire_deflection(st.y, i, true) <= 0.0;
+        right_up = right_up && st.fz[2u * i + 1u] <= 0.0
+            && tire_deflection(st.y, i, false) <= 0.0;
+    }
+    let rolled = fixed_angle && abs(st.y[S_PHI]) >= P.rollover_angle_rad;
+    // The curb holds the vehicle in road contact: no rigid reduction while it touches;
+    // the tip criterion is judged on the rigid view meanwhile.
+    if !rolled && (left_up || right_up) && st.contact_v0[7] > 0.0 {
+        let sr = select(-1.0, 1.0, st.y[S_PHI] >= 0.0);
+        if !fixed_angle {
+            let rvr = rigid_view(st.y, sr);
+            if rvr.alpha <= 0.0 {
+                return ContactSwitch(CS_ROLLED, sr, rvr);
+            }
+        }
+        return none;
+    }
+    let airborne = left_up && right_up;
+    if !rolled && !airborne && !(left_up || right_up) {
+        return none;
+    }
+    // One rigid view serves every branch: the free body takes the side of the roll, the
+    // lifted phase the side that stayed down (as `to_free_body_from_contact` and the lift
+    // branch of the Rust choose them).
+    var s: f32;
+    if rolled || airborne {
+        s = select(-1.0, 1.0, st.y[S_PHI] >= 0.0);
+    } else {
+        s = select(-1.0, 1.0, left_up);
+    }
+    let rv = rigid_view(st.y, s);
+    if rolled {
+        return ContactSwitch(CS_ROLLED, s, rv);
+    }
+    if airborne {
+        return ContactSwitch(CS_AIRBORNE, s, rv);
+    }
+    // Falling back onto the side that is off: no lift-off (rule (iii)), see the Rust.
+    if rv.alpha_d > 0.0 {
+        return none;
+    }
+    return ContactSwitch(CS_LIFT, s, rv);
+}
+
 // `switch_phase`: applies at most one phase switch from the start-of-step evaluation; true if it
 // switched.
 fn switch_phase() -> bool {
@@ -698,69 +789,36 @@ fn switch_phase() -> bool {
     let fixed_angle = P.rollover_angle_rad > 0.0;
     switch st_phase() {
         case PHASE_CONTACT: {
-            let n = axle_count();
-            var left_up = true;
-            var right_up = true;
-            // A side is off when every tire of it carries no load and is clear of the road.
-            for (var i = 0u; i < n; i++) {
-                left_up = left_up && st.fz[2u * i] <= 0.0 && tire_deflection(st.y, i, true) <= 0.0;
-                right_up = right_up && st.fz[2u * i + 1u] <= 0.0
-                    && tire_deflection(st.y, i, false) <= 0.0;
-            }
-            let rolled = fixed_angle && abs(st.y[S_PHI]) >= P.rollover_angle_rad;
-            // The curb holds the vehicle in road contact: no rigid reduction while it touches;
-            // the tip criterion is judged on the rigid view meanwhile.
-            if !rolled && (left_up || right_up) && st.contact_v0[7] > 0.0 {
-                let sr = select(-1.0, 1.0, st.y[S_PHI] >= 0.0);
-                if !fixed_angle {
-                    let rvr = rigid_view(st.y, sr);
-                    if rvr.alpha <= 0.0 {
-                        to_free_body_from_contact(sr, rvr);
+            let cs = contact_switch(fixed_angle);
+            switch cs.kind {
+                case CS_ROLLED, CS_AIRBORNE: {
+                    to_free_body_from_contact(cs.s, cs.rv);
+                    if cs.kind == CS_ROLLED {
                         mark_rolled(t);
-                        return true;
+                    } else {
+                        st.phase = f32(PHASE_AIRBORNE);
                     }
+                    return true;
                 }
-                return false;
-            }
-            let airborne = left_up && right_up;
-            if !rolled && !airborne && !(left_up || right_up) {
-                return false;
-            }
-            // One rigid view serves every branch: the free body takes the side of the roll, the
-            // lifted phase the side that stayed down (as `to_free_body_from_contact` and the lift
-            // branch of the Rust choose them).
-            var s: f32;
-            if rolled || airborne {
-                s = select(-1.0, 1.0, st.y[S_PHI] >= 0.0);
-            } else {
-                s = select(-1.0, 1.0, left_up);
-            }
-            let rv = rigid_view(st.y, s);
-            if rolled || airborne {
-                to_free_body_from_contact(s, rv);
-                if rolled {
-                    mark_rolled(t);
-                } else {
-                    st.phase = f32(PHASE_AIRBORNE);
+                case CS_LIFT: {
+                    let rv = cs.rv;
+                    st.pivot_side = cs.s;
+                    st.pivot_radius_m = rv.r;
+                    st.pivot_inertia = rv.theta;
+                    st.pivot_alpha0 = rv.alpha;
+                    st.pivot_alpha_touch = rv.alpha;
+                    st.pivot_body_roll0 = st.y[S_PHI];
+                    st.y[S_ALPHA] = rv.alpha;
+                    st.y[S_ALPHA_D] = rv.alpha_d;
+                    st.y[S_Y] = st.y[S_Y] + rv.y_p;
+                    st.y[S_V] = rv.v_p;
+                    st.phase = f32(PHASE_LIFTED);
+                    return true;
                 }
-                return true;
+                default: {
+                    return false;
+                }
             }
-            // Falling back onto the side that is off: no lift-off (rule (iii)), see the Rust.
-            if rv.alpha_d > 0.0 {
-                return false;
-            }
-            st.pivot_side = s;
-            st.pivot_radius_m = rv.r;
-            st.pivot_inertia = rv.theta;
-            st.pivot_alpha0 = rv.alpha;
-            st.pivot_alpha_touch = rv.alpha;
-            st.pivot_body_roll0 = st.y[S_PHI];
-            st.y[S_ALPHA] = rv.alpha;
-            st.y[S_ALPHA_D] = rv.alpha_d;
-            st.y[S_Y] = st.y[S_Y] + rv.y_p;
-            st.y[S_V] = rv.v_p;
-            st.phase = f32(PHASE_LIFTED);
-            return true;
         }
         case PHASE_LIFTED, PHASE_AIRBORNE: {
             return switch_lifted_or_airborne(t, fixed_angle);
@@ -770,6 +828,10 @@ fn switch_phase() -> bool {
         }
     }
 }
+
+// Set by the contact kernel's `step` when the step switches out of road contact: the step is left
+// unfinished, for the kernel loop to undo and hand to the whole kernel (`integrate.wgsl`).
+var<private> HANDED_OVER: bool;
 
 // `step`: advances the vehicle in `st` by one time step `P.dt_s`. Frozen runs return at once.
 //
@@ -825,7 +887,13 @@ fn step() {
         }
         // Stage 0 evaluated: record it.
         record_evaluation(tt, yt);
-        if !switched {
+        if CONTACT_ONLY {
+            // The contact kernel: a switch out of road contact is the whole kernel's step.
+            if contact_switch(P.rollover_angle_rad > 0.0).kind != CS_NONE {
+                HANDED_OVER = true;
+                return;
+            }
+        } else if !switched {
             if switch_phase() {
                 // Evaluate again at the same time in the new phase (records again).
                 switched = true;
@@ -850,7 +918,7 @@ fn step() {
         st.status = f32(STATUS_DIVERGED);
         st.non_finite_t = st.t;
     }
-    if st_phase() == PHASE_AIRBORNE || st_phase() == PHASE_ROLLED {
+    if !CONTACT_ONLY && (st_phase() == PHASE_AIRBORNE || st_phase() == PHASE_ROLLED) {
         fb_update_contacts();
         record_ground_contacts();
     }

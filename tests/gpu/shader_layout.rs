@@ -195,7 +195,7 @@ fn shared_structs_have_the_rust_layout_field_by_field() {
         &module,
         &layouter,
         "Counter",
-        rust_layout!(Counter; done, total, rows, base),
+        rust_layout!(Counter; done, total, rows, base, mode, hold, handovers, _pad),
     );
     check_struct(
         &module,
@@ -285,7 +285,8 @@ fn the_private_memory_count_is_the_struct_sizes() {
     // Besides the parameters, the road entry and the state: the by-products of the last
     // evaluation (`evaluate` in step.wgsl keeps them for `record_evaluation`): the steering, the
     // contact phase's `Aux`, the lifted phase's `LiftedAux` and the curb approach speed it was
-    // evaluated with (the lifted switch reads its Painlevé flag), the free body's a_y.
+    // evaluated with (the lifted switch reads its Painlevé flag), the free body's a_y; and the
+    // contact kernel's flag of a step it hands to the whole kernel.
     assert_eq!(
         vars,
         vec![
@@ -294,6 +295,7 @@ fn the_private_memory_count_is_the_struct_sizes() {
             ("EV_FB_AY", 4),
             ("EV_LAUX", 4 * (MAX_AXLES + 6)),
             ("EV_SWA", 4),
+            ("HANDED_OVER", 1),
             ("P", std::mem::size_of::<Params<f32>>()),
             ("ROAD", std::mem::size_of::<RoadEntry>()),
             ("st", std::mem::size_of::<State<f32>>()),
@@ -322,7 +324,7 @@ fn the_private_memory_count_is_the_struct_sizes() {
 fn the_kernel_reading_parameters_in_place_validates_and_keeps_no_parameter_copy() {
     use rollsweep::backend::gpu::private_mem::count;
     use rollsweep::backend::gpu::shader::{shader_source_with, ParamsIn};
-    let src = shader_source_with(ParamsIn::Storage, false);
+    let src = shader_source_with(ParamsIn::Storage, None);
     let m = parse(&src, "params in storage");
     validate(&m, &src, "params in storage");
     let pm = count(&src).unwrap();
@@ -340,6 +342,7 @@ fn the_kernel_reading_parameters_in_place_validates_and_keeps_no_parameter_copy(
             ("EV_FB_AY", 4),
             ("EV_LAUX", 4 * (MAX_AXLES + 6)),
             ("EV_SWA", 4),
+            ("HANDED_OVER", 1),
             ("ROAD", std::mem::size_of::<RoadEntry>()),
             ("VID", 4),
             ("st", std::mem::size_of::<State<f32>>()),
@@ -383,7 +386,7 @@ fn a_marked_loop_is_written_out_as_guarded_copies_in_order() {
                  for (var s = 0u; s < 2u; s++) {\n        x[2u * i + s] = 0.0;\n    }\n}\n";
     let out = unroll_loops(axles, true).unwrap();
     let (copies, kept) = out.split_once("} else {\n").unwrap();
-    assert!(copies.contains("if AXLES != 0u && AXLES <= UNROLL_AXLES {\n"));
+    assert!(copies.contains(&format!("if AXLES != 0u && AXLES <= {UNROLL_AXLES}u {{\n")));
     for c in 0..UNROLL_AXLES {
         assert!(copies.contains(&format!("    if {c}u < n {{\n        let i = {c}u;\n")));
     }
@@ -405,6 +408,70 @@ fn a_marked_loop_is_written_out_as_guarded_copies_in_order() {
         .replace("    // @unroll(2)\n", "");
     assert_eq!(unroll_loops(src, false).unwrap(), kept);
     assert_eq!(unroll_loops(breaks, false).unwrap_err().line, 2);
+    // The axles and the sprung body (`AXLES+1`), the axle sides (`2*AXLES`): one and two copies
+    // more per axle, each under its loop's own bound.
+    use rollsweep::backend::gpu::shader::unroll_loops_to;
+    let bodies = "// @unroll(AXLES+1)\nfor (var b = 0u; b < n + 1u; b++) {\n    x[b] = 0.0;\n}\n";
+    let out = unroll_loops_to(bodies, Some(3)).unwrap();
+    assert!(out.contains("if AXLES != 0u && AXLES <= 3u {\n"), "{out}");
+    assert_eq!(out.matches("let b = ").count(), 4);
+    assert!(
+        out.contains("    if 3u < n + 1u {\n        let b = 3u;\n"),
+        "{out}"
+    );
+    let sides = "// @unroll(2*AXLES)\nfor (var k = 0u; k < 2u * n; k++) {\n    x[k] = 0.0;\n}\n";
+    let out = unroll_loops_to(sides, Some(3)).unwrap();
+    assert_eq!(out.matches("let k = ").count(), 6);
+    assert!(
+        out.contains("    if 5u < 2u * n {\n        let k = 5u;\n"),
+        "{out}"
+    );
+    assert!(unroll_loops_to(
+        "// @unroll(AXLES*2)\nfor (var k = 0u; k < n; k++) {\n}\n",
+        Some(2)
+    )
+    .is_err());
+    // Kept: the loop as written.
+    assert_eq!(
+        unroll_loops_to(bodies, None).unwrap(),
+        "for (var b = 0u; b < n + 1u; b++) {\n    x[b] = 0.0;\n}\n"
+    );
+}
+
+#[test]
+fn the_contact_kernels_module_validates_and_writes_out_every_loop_of_the_road_contact_path() {
+    use rollsweep::backend::gpu::shader::shader_source_contact;
+    let src = shader_source_contact();
+    assert!(!src.contains("@unroll("), "a marker left in the module");
+    let m = parse(&src, "the contact kernel's module");
+    validate(&m, &src, "the contact kernel's module");
+    assert!(src.contains("override CONTACT_ONLY: bool = false;"));
+    // Every loop the contact kernel runs per step (the contact derivatives' axle loops, the
+    // rigid view's axle and body loops, the recording's side loop, the switch check's axle
+    // loop) written out for up to MAX_AXLES axles: in those pipelines no private array is
+    // indexed with a variable.
+    let guard = format!("if AXLES != 0u && AXLES <= {MAX_AXLES}u {{");
+    for (f, loops) in [
+        ("contact_derivs", 2),
+        ("rigid_view", 3),
+        ("record_contact", 1),
+        ("contact_switch", 1),
+    ] {
+        let (_, body) = src
+            .split_once(&format!("fn {f}("))
+            .unwrap_or_else(|| panic!("{f} in the module"));
+        let (body, _) = body.split_once("\n}\n").expect("its end");
+        assert_eq!(
+            body.matches(&guard).count(),
+            loops,
+            "{f}: written-out axle loops"
+        );
+        let last = MAX_AXLES - 1;
+        assert!(
+            body.contains(&format!("= {last}u;")),
+            "{f}: no copy for axle {last}"
+        );
+    }
 }
 
 #[test]
@@ -417,7 +484,6 @@ fn the_unrolled_kernel_validates_and_writes_out_the_contact_derivatives_axle_loo
     assert!(!src.contains("@unroll("), "a marker left in the module");
     let m = parse(&src, "the unrolled kernel");
     validate(&m, &src, "the unrolled kernel");
-    assert!(src.contains(&format!("const UNROLL_AXLES: u32 = {UNROLL_AXLES}u;")));
     // Two axle loops, each written out for the pipelines of up to UNROLL_AXLES axles and kept as
     // a loop for the others; the side loop of the first written out in each of its copies.
     let (_, contact) = src
@@ -426,7 +492,7 @@ fn the_unrolled_kernel_validates_and_writes_out_the_contact_derivatives_axle_loo
     let (contact, _) = contact.split_once("\n}\n").expect("its end");
     assert_eq!(
         contact
-            .matches("if AXLES != 0u && AXLES <= UNROLL_AXLES {")
+            .matches(&format!("if AXLES != 0u && AXLES <= {UNROLL_AXLES}u {{"))
             .count(),
         2
     );

@@ -226,11 +226,12 @@ pub fn pack(batch: &Batch, idx: &[usize]) -> Result<Packed, GpuError> {
         .collect();
     let counters = params
         .iter()
-        .map(|p| Counter {
-            done: 0,
-            total: step_limit(p).min(u32::MAX as usize) as u32,
-            rows: 0,
-            base: step_count(p).min(u32::MAX as usize) as u32,
+        .map(|p| {
+            Counter::new(
+                step_limit(p).min(u32::MAX as usize) as u32,
+                step_count(p).min(u32::MAX as usize) as u32,
+                true,
+            )
         })
         .collect();
     let outcomes = states.iter().map(Outcome32::of).collect();

@@ -13,7 +13,7 @@ use crate::model::run::{Outcome, TraceRow};
 use crate::model::state::State;
 
 use super::chunk::{pack, plan, ChunkLimits, Packed};
-use super::device::{Gpu, GpuOptions};
+use super::device::{Gpu, GpuOptions, Kernel};
 use super::error::GpuError;
 use super::layout::{Control, Counter, Outcome32, NO_TRACE, PROBE_LEN};
 use super::shader::TRACE_ROW_LEN;
@@ -108,9 +108,9 @@ impl Gpu {
                 let ahead = chunks
                     .get(c + 1)
                     .map(|(_, idx)| scope.spawn(move || pack(batch, idx)));
-                let pipeline = self.pipeline(*axles, options.workgroup_size, false)?;
+                let kernels = self.kernels(*axles, options.workgroup_size, false)?;
                 let res =
-                    self.run_chunk(&pipeline, &packed, options, None, finished, read_states)?;
+                    self.run_chunk(&kernels, &packed, options, None, finished, read_states)?;
                 drop(packed);
                 let mut states = res.states.map(Vec::into_iter);
                 for (&i, o) in idx.iter().zip(res.outcomes) {
@@ -150,7 +150,7 @@ impl Gpu {
         );
         plan(&batch, &[0], &lim)?;
         let packed = pack(&batch, &[0])?;
-        let pipeline = self.pipeline(
+        let kernels = self.kernels(
             packed.params[0].axle_count() as u32,
             self.options.workgroup_size,
             true,
@@ -159,7 +159,7 @@ impl Gpu {
         let total = packed.counters[0].total;
         let capacity = total / every + 2;
         let res = self.run_chunk(
-            &pipeline,
+            &kernels,
             &packed,
             self.options,
             Some((every, capacity)),
@@ -192,6 +192,37 @@ impl Gpu {
             })
             .collect();
         Ok((rows, Outcome::from_state(p32, &res.outcomes[0].to_state())))
+    }
+
+    /// The pipelines a sweep's chunk of vehicles with `axles` axles runs, in dispatch order: the
+    /// contact kernel and the whole kernel, or the whole kernel alone when there is no contact
+    /// kernel (see `shaders/integrate.wgsl`); with `tracing` the kernels that write a trace (a
+    /// trace steps a run as a sweep does, so its outcome is the sweep's). Those not built yet
+    /// build at once, one thread each (a software driver compiles on the calling thread: on
+    /// lavapipe the contact kernel's build then hides under the whole kernel's).
+    fn kernels(
+        &self,
+        axles: u32,
+        workgroup_size: u32,
+        tracing: bool,
+    ) -> Result<Vec<wgpu::ComputePipeline>, GpuError> {
+        let mut wanted = Vec::with_capacity(2);
+        if self.has_contact_kernel() {
+            wanted.push(Kernel::Contact);
+        }
+        wanted.push(Kernel::Whole);
+        std::thread::scope(|scope| {
+            let builds: Vec<_> = wanted
+                .iter()
+                .map(|&kernel| {
+                    scope.spawn(move || self.pipeline(axles, workgroup_size, kernel, tracing))
+                })
+                .collect();
+            builds
+                .into_iter()
+                .map(|b| b.join().expect("building a pipeline panicked"))
+                .collect()
+        })
     }
 
     /// Takes the first error any scope, the device-lost callback or the uncaptured-error handler
@@ -260,7 +291,8 @@ impl Gpu {
     }
 
     /// Uploads one chunk, integrates it to the end and reads its outcome fields (with
-    /// `read_states`, also its states) back.
+    /// `read_states`, also its states) back. `kernels` run in turn in every dispatch: the contact
+    /// kernel and the whole kernel, or the whole kernel alone (which then keeps every vehicle).
     ///
     /// Dispatches run in rounds: a round submits enough dispatches for the longest remaining run
     /// at the current step budget (at most one submission's worth), then reads the step counters
@@ -270,7 +302,7 @@ impl Gpu {
     /// numbers never depend on where a dispatch ended.
     fn run_chunk(
         &self,
-        pipeline: &wgpu::ComputePipeline,
+        kernels: &[wgpu::ComputePipeline],
         pk: &Packed,
         options: GpuOptions,
         trace: Option<(u32, u32)>,
@@ -302,7 +334,7 @@ impl Gpu {
         let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let invalid = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let result = self.run_chunk_scoped(
-            pipeline,
+            kernels,
             pk,
             &mut control,
             options.workgroup_size,
@@ -330,7 +362,7 @@ impl Gpu {
 
     fn run_chunk_scoped(
         &self,
-        pipeline: &wgpu::ComputePipeline,
+        kernels: &[wgpu::ComputePipeline],
         pk: &Packed,
         control: &mut Control,
         workgroup_size: u32,
@@ -360,9 +392,18 @@ impl Gpu {
             bytemuck::cast_slice(&pk.states),
             U::STORAGE | U::COPY_SRC,
         );
+        // Without the contact kernel the whole kernel keeps every vehicle throughout.
+        let mut counters: Vec<Counter> = if kernels.len() > 1 {
+            pk.counters.clone()
+        } else {
+            pk.counters
+                .iter()
+                .map(|c| Counter::new(c.total, c.base, false))
+                .collect()
+        };
         let counters_buf = init(
             "counters",
-            bytemuck::cast_slice(&pk.counters),
+            bytemuck::cast_slice(&counters),
             U::STORAGE | U::COPY_SRC,
         );
         let table_buf = init("road table", bytemuck::cast_slice(&pk.table), U::STORAGE);
@@ -435,7 +476,6 @@ impl Gpu {
         });
         let groups = (n as u32).div_ceil(workgroup_size);
 
-        let mut counters = pk.counters.clone();
         let mut rounds = 0u32;
         loop {
             let remaining: Vec<u32> = counters
@@ -462,10 +502,12 @@ impl Gpu {
                         label: Some("integrate"),
                         timestamp_writes: None,
                     });
-                    pass.set_pipeline(pipeline);
-                    pass.set_bind_group(0, &bind_group, &[]);
                     for _ in 0..now {
-                        pass.dispatch_workgroups(groups, 1, 1);
+                        for kernel in kernels {
+                            pass.set_pipeline(kernel);
+                            pass.set_bind_group(0, &bind_group, &[]);
+                            pass.dispatch_workgroups(groups, 1, 1);
+                        }
                     }
                 }
                 self.queue.submit([enc.finish()]);
@@ -478,15 +520,17 @@ impl Gpu {
             self.queue.submit([enc.finish()]);
             let bytes = self.read_back(&[&counters_read], "integrating a chunk")?;
             let next: Vec<Counter> = bytemuck::pod_collect_to_vec(&bytes[0]);
-            // Steps one dispatch achieved for the vehicles still running: the budget of the next
-            // round (a dispatch never does more than its budget, so this only ever shrinks it).
+            // Steps one dispatch achieved for the vehicles still running that one kernel stepped
+            // all round: the budget of the next round (a dispatch never does more than its
+            // budget, so this only ever shrinks it). A vehicle that changed kernel stopped early
+            // for that, not for the loop limit.
             let mut least = u32::MAX;
             let mut progressed = false;
             for (old, new) in counters.iter().zip(&next) {
                 if new.done > old.done {
                     progressed = true;
                 }
-                if new.done < new.total {
+                if new.done < new.total && new.handovers == old.handovers {
                     least = least.min((new.done - old.done) / dispatches);
                 }
             }

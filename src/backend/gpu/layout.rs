@@ -45,6 +45,46 @@ pub struct Counter {
     pub rows: u32,
     /// Steps to `t_end`, `model::run::step_count`: from there a settled run stops.
     pub base: u32,
+    /// Which kernel steps the vehicle: [`MODE_CONTACT`] the contact kernel, [`MODE_WHOLE`] the
+    /// whole one (`shaders/integrate.wgsl`).
+    pub mode: u32,
+    /// The whole kernel keeps the vehicle until this step (`done`), then hands it back to the
+    /// contact kernel at the first step it starts in road contact; `u32::MAX`: never.
+    pub hold: u32,
+    /// Hand-overs between the kernels so far (the host leaves a vehicle that changed kernel in a
+    /// round out of that round's step-budget measure).
+    pub handovers: u32,
+    pub _pad: u32,
+}
+
+/// `Counter::mode`: stepped by the contact kernel (the pipelines with `CONTACT_ONLY`).
+pub const MODE_CONTACT: u32 = 0;
+/// `Counter::mode`: stepped by the whole kernel.
+pub const MODE_WHOLE: u32 = 1;
+/// Steps the whole kernel keeps a vehicle after a switch out of road contact, and after its last
+/// step out of road contact, before handing it back: a vehicle that lifts, lands and lifts again
+/// within this many steps stays with one kernel, so a hand-over never costs a round per step.
+pub const WHOLE_KERNEL_HOLD: u32 = 64;
+
+impl Counter {
+    /// The counter of a run of `total` steps at most, `base` to `t_end`; `contact_kernel`: the
+    /// contact kernel takes it first, else the whole kernel keeps it throughout.
+    pub fn new(total: u32, base: u32, contact_kernel: bool) -> Counter {
+        Counter {
+            done: 0,
+            total,
+            rows: 0,
+            base,
+            mode: if contact_kernel {
+                MODE_CONTACT
+            } else {
+                MODE_WHOLE
+            },
+            hold: if contact_kernel { 0 } else { u32::MAX },
+            handovers: 0,
+            _pad: 0,
+        }
+    }
 }
 
 /// Where one vehicle's road lies in the concatenated height buffer (WGSL `RoadEntry`, storage

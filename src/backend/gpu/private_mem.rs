@@ -263,7 +263,7 @@ pub fn count(source: &str) -> Result<PrivateMemory, PrivateMemError> {
 
 /// [`count`] of the module the backend compiles with the parameters read from `params_in`.
 pub fn of_kernel(params_in: ParamsIn) -> PrivateMemory {
-    count(&shader_source_with(params_in, false))
+    count(&shader_source_with(params_in, None))
         .expect("the kernel's own module parses (tests/gpu/shader_layout.rs)")
 }
 

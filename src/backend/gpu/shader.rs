@@ -13,6 +13,8 @@ use crate::model::params::{
 use crate::model::state::{phase, slot, status, N_DYN};
 use crate::model::tire::TIRE_COEFFS;
 
+use super::layout::{MODE_CONTACT, MODE_WHOLE, WHOLE_KERNEL_HOLD};
+
 /// Default invocations per workgroup of the `integrate` kernel (chosen by measurement on lavapipe,
 /// see the module docs of `backend::gpu`): the default of the WGSL `override WORKGROUP_SIZE` in
 /// the generated header, which each pipeline sets to `GpuOptions::workgroup_size`; the host
@@ -77,13 +79,15 @@ pub fn constants_header() -> String {
     ));
     let mut u = |name: &str, v: usize| s.push_str(&format!("const {name}: u32 = {v}u;\n"));
     u("MAX_AXLES", MAX_AXLES);
-    u("UNROLL_AXLES", UNROLL_AXLES as usize);
     u("MAX_TABLE", MAX_TABLE);
     u("N_BODY_POINTS", N_BODY_POINTS);
     u("FIRST_ROOF_POINT", FIRST_ROOF_POINT);
     u("N_FZ", N_FZ);
     u("N_DYN", N_DYN);
     u("TRACE_ROW_LEN", TRACE_ROW_LEN);
+    u("MODE_CONTACT", MODE_CONTACT as usize);
+    u("MODE_WHOLE", MODE_WHOLE as usize);
+    u("WHOLE_KERNEL_HOLD", WHOLE_KERNEL_HOLD as usize);
     for (name, v) in [
         ("S_X", slot::X),
         ("S_Y", slot::Y),
@@ -246,7 +250,9 @@ pub fn dyn_ops() -> String {
 pub const UNROLL_AXLES: u32 = 4;
 
 /// The marker of a loop that [`unroll_loops`] writes out: a comment line `// @unroll(N)` right
-/// above a `for (var i = 0u; i < BOUND; i++) {`, `N` a literal count or `AXLES` (an axle loop).
+/// above a `for (var i = 0u; i < BOUND; i++) {`, `N` a literal count or an axle loop's: `AXLES`
+/// (`BOUND` the axle count), `AXLES+1` (the axles and the sprung body) or `2*AXLES` (the axle
+/// sides).
 pub const UNROLL_MARKER: &str = "// @unroll(";
 
 /// Why [`unroll_loops`] cannot expand a marked loop.
@@ -257,39 +263,53 @@ pub struct UnrollError {
     pub reason: String,
 }
 
+/// How many copies a marker asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Copies {
+    /// A literal count.
+    Literal(u32),
+    /// `scale × axles + offset` copies for the pipelines of up to `axles` axles.
+    PerAxle { scale: u32, offset: u32 },
+}
+
+/// [`unroll_loops_to`] with the axle loops written out for up to [`UNROLL_AXLES`] axles (`expand`)
+/// or every marked loop kept (not `expand`).
+pub fn unroll_loops(text: &str, expand: bool) -> Result<String, UnrollError> {
+    unroll_loops_to(text, expand.then_some(UNROLL_AXLES))
+}
+
 /// Writes out the loops of `text` marked `// @unroll(N)`: a literal `N` as `N` copies of the
 /// body, copy `k` as `if ku < BOUND { let i = ku; BODY }` — the same statements for the same
-/// indices in the same order (so the same arithmetic), but every index a constant. `AXLES` (an
-/// axle loop, `BOUND` the axle count) as
-/// `if AXLES != 0u && AXLES <= UNROLL_AXLES { UNROLL_AXLES copies } else { the loop }`: the
-/// pipeline's `AXLES` override makes the condition and every guard a constant, so the driver
+/// indices in the same order (so the same arithmetic), but every index a constant. An axle loop
+/// (`AXLES`, `AXLES+1`, `2*AXLES`) as
+/// `if AXLES != 0u && AXLES <= Au { the copies for A axles } else { the loop }`, `A` = `axles`:
+/// the pipeline's `AXLES` override makes the condition and every guard a constant, so the driver
 /// keeps one branch and, of the copies, those below the axle count.
 ///
-/// Why: lavapipe does not unroll the contact derivatives' axle loop (a large body), so there
-/// `P.axles[i]`, `y[s_zu(i)]` or `fz[2u * i + side]` with the loop index is presumably a per-lane
-/// gather and `let a = P.axles[i]` a copy of the whole struct, where a constant index lets the
-/// driver keep arrays and structs in registers and load only the fields used (the hypothesis
-/// tested; written out, the 2-axle kernel ran 1.6–2.2× faster).
-/// Written out for many axles the kernel grows past what it compiles in reasonable time (see
-/// [`UNROLL_AXLES`]), so those pipelines keep the loop, its inner marked loops as written.
-/// Marked loops nest (the inner one is expanded in every copy); a marked body may not `break` or
-/// `continue` (it has no loop to leave).
+/// Why: lavapipe unrolls no large loop, even of a constant count, and an array indexed with a
+/// loop index is kept in memory for the whole kernel — every store to it under a lane mask
+/// written lane by lane, every load a per-lane gather —, where constant indices let the driver
+/// keep arrays and structs in registers (measured: docs/performance.md). Written out for many
+/// axles the whole kernel grows past what it compiles in reasonable time (see
+/// [`UNROLL_AXLES`]); the contact kernel, a fraction of it, is written out for every axle count
+/// ([`shader_source_contact`]). Marked loops nest (the inner one is expanded in every copy); a
+/// marked body may not `break` or `continue` (it has no loop to leave).
 ///
-/// With `expand` false every marked loop is kept as written (only the marker lines dropped): the
+/// With `axles` None every marked loop is kept as written (only the marker lines dropped): the
 /// default kernel, the same module as before the markers.
-pub fn unroll_loops(text: &str, expand: bool) -> Result<String, UnrollError> {
+pub fn unroll_loops_to(text: &str, axles: Option<u32>) -> Result<String, UnrollError> {
     let lines: Vec<&str> = text.lines().collect();
     let mut out = String::with_capacity(text.len());
-    unroll_lines(&lines, 0, expand, &mut out)?;
+    unroll_lines(&lines, 0, axles, &mut out)?;
     Ok(out)
 }
 
-/// [`unroll_loops`] over `lines`, the first of which is line `first` (0-based) of the file; with
-/// `expand` false the marked loops are kept (only their markers dropped).
+/// [`unroll_loops_to`] over `lines`, the first of which is line `first` (0-based) of the file;
+/// with `axles` None the marked loops are kept (only their markers dropped).
 fn unroll_lines(
     lines: &[&str],
     first: usize,
-    expand: bool,
+    axles: Option<u32>,
     out: &mut String,
 ) -> Result<(), UnrollError> {
     let mut k = 0;
@@ -305,9 +325,20 @@ fn unroll_lines(
             line: first + at + 1,
             reason,
         };
-        let per_axle = match count.strip_suffix(')') {
-            Some("AXLES") => None,
-            Some(n) => Some(
+        let copies = match count.strip_suffix(')') {
+            Some("AXLES") => Copies::PerAxle {
+                scale: 1,
+                offset: 0,
+            },
+            Some("AXLES+1") => Copies::PerAxle {
+                scale: 1,
+                offset: 1,
+            },
+            Some("2*AXLES") => Copies::PerAxle {
+                scale: 2,
+                offset: 0,
+            },
+            Some(n) => Copies::Literal(
                 n.parse::<u32>()
                     .map_err(|_| err(k, format!("`{}`: not a count", line.trim())))?,
             ),
@@ -335,11 +366,11 @@ fn unroll_lines(
             ));
         }
         let indent: String = header.chars().take_while(|c| c.is_whitespace()).collect();
-        let copies = |n: u32, indent: &str, out: &mut String| -> Result<(), UnrollError> {
+        let write_copies = |n: u32, indent: &str, out: &mut String| -> Result<(), UnrollError> {
             for c in 0..n {
                 out.push_str(&format!("{indent}if {c}u < {bound} {{\n"));
                 out.push_str(&format!("{indent}    let {var} = {c}u;\n"));
-                unroll_lines(body, first + k + 2, true, out)?;
+                unroll_lines(body, first + k + 2, axles, out)?;
                 out.push_str(&format!("{indent}}}\n"));
             }
             Ok(())
@@ -347,29 +378,27 @@ fn unroll_lines(
         let as_loop = |out: &mut String| -> Result<(), UnrollError> {
             out.push_str(header);
             out.push('\n');
-            unroll_lines(body, first + k + 2, false, out)?;
+            unroll_lines(body, first + k + 2, None, out)?;
             out.push_str(lines[end]);
             out.push('\n');
             Ok(())
         };
-        match per_axle {
-            _ if !expand => as_loop(out)?,
-            Some(n) => {
+        match (axles, copies) {
+            (None, _) => as_loop(out)?,
+            (Some(_), Copies::Literal(n)) => {
                 out.push_str(&format!(
                     "{indent}// unrolled ({n} copies): {}\n",
                     header.trim()
                 ));
-                copies(n, &indent, out)?;
+                write_copies(n, &indent, out)?;
             }
-            None => {
+            (Some(a), Copies::PerAxle { scale, offset }) => {
                 out.push_str(&format!(
-                    "{indent}// unrolled per axle up to UNROLL_AXLES: {}\n",
+                    "{indent}// unrolled per axle up to {a} axles: {}\n",
                     header.trim()
                 ));
-                out.push_str(&format!(
-                    "{indent}if AXLES != 0u && AXLES <= UNROLL_AXLES {{\n"
-                ));
-                copies(UNROLL_AXLES, &format!("{indent}    "), out)?;
+                out.push_str(&format!("{indent}if AXLES != 0u && AXLES <= {a}u {{\n"));
+                write_copies(scale * a + offset, &format!("{indent}    "), out)?;
                 out.push_str(&format!("{indent}}} else {{\n"));
                 as_loop(out)?;
                 out.push_str(&format!("{indent}}}\n"));
@@ -416,14 +445,15 @@ fn strip_comment(line: &str) -> &str {
 /// [`SHADER_FILES`] (their marked loops kept, [`unroll_loops`]), and the generated slot
 /// operations right after `state.wgsl` (which defines `Dyn`).
 pub fn shader_parts() -> Vec<(String, String)> {
-    shader_parts_with(false)
+    shader_parts_with(None)
 }
 
-/// [`shader_parts`], with `unroll` the marked loops written out ([`unroll_loops`]).
-pub fn shader_parts_with(unroll: bool) -> Vec<(String, String)> {
+/// [`shader_parts`], with the marked loops written out for up to `axles` axles
+/// ([`unroll_loops_to`]).
+pub fn shader_parts_with(axles: Option<u32>) -> Vec<(String, String)> {
     let mut parts = vec![("header (generated)".to_string(), constants_header())];
     for (name, text) in SHADER_FILES {
-        let text = unroll_loops(text, unroll)
+        let text = unroll_loops_to(text, axles)
             .unwrap_or_else(|e| panic!("shaders/{name}: a marked loop cannot be unrolled: {e}"));
         parts.push((format!("shaders/{name}"), text));
         if *name == "state.wgsl" {
@@ -452,9 +482,18 @@ pub fn shader_source() -> String {
     shader_source_prefix(usize::MAX)
 }
 
-/// The whole module with the marked loops written out ([`unroll_loops`]).
+/// The whole module with the marked loops written out for up to [`UNROLL_AXLES`] axles
+/// ([`unroll_loops`]).
 pub fn shader_source_unrolled() -> String {
-    concat_parts(&shader_parts_with(true), usize::MAX)
+    concat_parts(&shader_parts_with(Some(UNROLL_AXLES)), usize::MAX)
+}
+
+/// The module the contact kernel's pipelines are built from (`CONTACT_ONLY`, see
+/// `shaders/integrate.wgsl`): the marked loops written out for every axle count up to
+/// [`MAX_AXLES`]. Only the road-contact code is live in those pipelines, so they build in
+/// seconds where the whole kernel written out for 8 axles took minutes.
+pub fn shader_source_contact() -> String {
+    concat_parts(&shader_parts_with(Some(MAX_AXLES as u32)), usize::MAX)
 }
 
 /// Where the kernel reads a vehicle's parameters from.
@@ -518,14 +557,10 @@ pub fn params_in_storage(source: &str) -> Result<String, RewriteError> {
     Ok(out)
 }
 
-/// The whole module with the parameters read from `params_in`, with `unroll` the marked loops
-/// written out.
-pub fn shader_source_with(params_in: ParamsIn, unroll: bool) -> String {
-    let source = if unroll {
-        shader_source_unrolled()
-    } else {
-        shader_source()
-    };
+/// The whole module with the parameters read from `params_in`, with the marked loops written out
+/// for up to `axles` axles.
+pub fn shader_source_with(params_in: ParamsIn, axles: Option<u32>) -> String {
+    let source = concat_parts(&shader_parts_with(axles), usize::MAX);
     match params_in {
         ParamsIn::Private => source,
         ParamsIn::Storage => params_in_storage(&source)
