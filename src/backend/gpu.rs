@@ -9,8 +9,11 @@
 //! - [`adapter`]: adapter choice — a hardware GPU, else a software Vulkan adapter (lavapipe);
 //!   `WGPU_BACKEND`, `WGPU_ADAPTER_NAME` — and [`probe`]/[`available`] for `--backend auto`.
 //! - `device`: [`Gpu`], created once per process ([`Gpu::new`]: device, queue, shader module,
-//!   bind-group and pipeline layouts) and reused for every batch; one pipeline per axle count,
-//!   built on first use and cached.
+//!   bind-group and pipeline layouts) and reused for every batch; two pipelines per axle count
+//!   — the contact kernel (road contact only, `CONTACT_ONLY`, from a module with every marked
+//!   loop written out) and the whole kernel (every phase), which takes the steps out of road
+//!   contact (`shaders/integrate.wgsl`) — built at once on first use and cached;
+//!   `ROLLSWEEP_GPU_CONTACT=off` leaves every step to the whole kernel.
 //! - `chunk`: batches split to fit `max_storage_buffer_binding_size`, `max_buffer_size` and the
 //!   memory budget; the results do not depend on the split.
 //! - `exec`: upload, dispatch rounds, readback, and every wgpu failure as a [`GpuError`].
