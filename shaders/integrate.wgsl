@@ -21,9 +21,7 @@ struct Control {
     // Trip count of the loop-budget probe (the host sets 2; a uniform, so no compiler can unroll
     // the probe away).
     probe_len: u32,
-    // The whole kernel's vehicles this round: invocation i steps `whole_list[i]` below this count;
-    // 0xffffffff: invocation i steps vehicle i (`layout::Control::whole_count`).
-    whole_count: u32,
+    _pad0: u32,
     _pad1: u32,
     _pad2: u32,
 }
@@ -74,9 +72,6 @@ struct Outcome32 {
 }
 
 @group(0) @binding(7) var<storage, read_write> outcomes: array<Outcome32>;
-// The vehicles the whole kernel holds at the start of a round, packed: its lanes stay full
-// (a SIMD driver runs a whole kernel pass for every lane group with one vehicle of it).
-@group(0) @binding(8) var<storage, read> whole_list: array<u32>;
 
 fn outcome_of() -> Outcome32 {
     return Outcome32(st.ltr_max, st.roll_max, st.ay_max, st.lift_off_t, st.rollover_t,
@@ -215,13 +210,7 @@ fn hand_over(c: ptr<function, Counter>, k: u32) {
 // kernel throughout (a trace, `ROLLSWEEP_GPU_CONTACT=off`) has `hold` = 0xffffffff.
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
-    var vid = gid.x;
-    if !CONTACT_ONLY && control.whole_count != 0xffffffffu {
-        if gid.x >= control.whole_count {
-            return;
-        }
-        vid = whole_list[gid.x];
-    }
+    let vid = gid.x;
     if vid >= arrayLength(&states) {
         return;
     }

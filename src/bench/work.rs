@@ -343,8 +343,7 @@ impl Memory {
                 + 2 * size_of::<Counter>()
                 + size_of::<RoadEntry>()
                 + 2 * size_of::<Outcome32>()
-                + size_of::<Outcome>()
-                + 4) as u64,
+                + size_of::<Outcome>()) as u64,
             #[cfg(feature = "gpu")]
             gpu_private_module_per_invocation: private.module_bytes,
             #[cfg(feature = "gpu")]

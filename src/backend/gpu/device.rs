@@ -311,7 +311,6 @@ impl Gpu {
                     storage(5, true),
                     storage(6, false),
                     storage(7, false),
-                    storage(8, true),
                 ],
             });
             let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {

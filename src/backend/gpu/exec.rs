@@ -15,7 +15,7 @@ use crate::model::state::State;
 use super::chunk::{pack, plan, ChunkLimits, Packed};
 use super::device::{Gpu, GpuOptions, Kernel};
 use super::error::GpuError;
-use super::layout::{Control, Counter, Outcome32, EVERY_VEHICLE, MODE_WHOLE, NO_TRACE, PROBE_LEN};
+use super::layout::{Control, Counter, Outcome32, NO_TRACE, PROBE_LEN};
 use super::shader::TRACE_ROW_LEN;
 
 /// What one chunk brings back.
@@ -417,12 +417,6 @@ impl Gpu {
             bytemuck::cast_slice(&pk.outcomes),
             U::STORAGE | U::COPY_SRC,
         );
-        let whole_list_buf = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("whole kernel's vehicles"),
-            size: (n.max(1) * 4) as u64,
-            usage: U::STORAGE | U::COPY_DST,
-            mapped_at_creation: false,
-        });
         let trace_buf = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("trace"),
             size: (trace_len * 4) as u64,
@@ -478,14 +472,9 @@ impl Gpu {
                     binding: 7,
                     resource: outcomes_buf.as_entire_binding(),
                 },
-                wgpu::BindGroupEntry {
-                    binding: 8,
-                    resource: whole_list_buf.as_entire_binding(),
-                },
             ],
         });
         let groups = (n as u32).div_ceil(workgroup_size);
-        let contact_kernel = kernels.len() > 1;
 
         let mut rounds = 0u32;
         loop {
@@ -498,28 +487,6 @@ impl Gpu {
                 break;
             }
             rounds += 1;
-            // The whole kernel steps the vehicles it holds at the start of the round, packed into
-            // full lane groups; one the contact kernel hands it during the round waits for the
-            // next (which invocation steps a vehicle changes no bit of it).
-            let whole_groups = if contact_kernel {
-                let list: Vec<u32> = (0..n as u32)
-                    .filter(|&i| {
-                        let c = &counters[i as usize];
-                        c.mode == MODE_WHOLE && c.done < c.total
-                    })
-                    .collect();
-                control.whole_count = list.len() as u32;
-                if !list.is_empty() {
-                    self.queue
-                        .write_buffer(&whole_list_buf, 0, bytemuck::cast_slice(&list));
-                }
-                control.whole_count.div_ceil(workgroup_size)
-            } else {
-                control.whole_count = EVERY_VEHICLE;
-                groups
-            };
-            self.queue
-                .write_buffer(&control_buf, 0, bytemuck::bytes_of(control));
             // One submission per round, then the counters are read back: the vehicles finished
             // so far are reported (`finished`, the progress bar) within a chunk.
             let per_submit = dispatches_per_submit(control.k_steps);
@@ -536,14 +503,10 @@ impl Gpu {
                         timestamp_writes: None,
                     });
                     for _ in 0..now {
-                        for (k, kernel) in kernels.iter().enumerate() {
-                            let whole = k + 1 == kernels.len();
-                            let g = if whole { whole_groups } else { groups };
-                            if g > 0 {
-                                pass.set_pipeline(kernel);
-                                pass.set_bind_group(0, &bind_group, &[]);
-                                pass.dispatch_workgroups(g, 1, 1);
-                            }
+                        for kernel in kernels {
+                            pass.set_pipeline(kernel);
+                            pass.set_bind_group(0, &bind_group, &[]);
+                            pass.dispatch_workgroups(groups, 1, 1);
                         }
                     }
                 }
@@ -564,8 +527,7 @@ impl Gpu {
             let mut least = u32::MAX;
             let mut progressed = false;
             for (old, new) in counters.iter().zip(&next) {
-                // A hand-over is progress too: the kernel taking the vehicle steps it next round.
-                if new.done > old.done || new.handovers != old.handovers {
+                if new.done > old.done {
                     progressed = true;
                 }
                 if new.done < new.total && new.handovers == old.handovers {
@@ -583,6 +545,8 @@ impl Gpu {
             }
             if least != u32::MAX && least < control.k_steps {
                 control.k_steps = least.max(1);
+                self.queue
+                    .write_buffer(&control_buf, 0, bytemuck::bytes_of(control));
             }
             if let Some(f) = finished {
                 let newly = counters

@@ -20,9 +20,7 @@ pub struct Control {
     pub trace_capacity: u32,
     /// Trip count of the kernel's loop-budget probe ([`PROBE_LEN`]).
     pub probe_len: u32,
-    /// Vehicles the whole kernel steps in this round: its invocation `i` takes vehicle
-    /// `whole_list[i]` for `i` below this count, or, [`EVERY_VEHICLE`], invocation `i` vehicle `i`.
-    pub whole_count: u32,
+    pub _pad0: u32,
     pub _pad1: u32,
     pub _pad2: u32,
 }
@@ -30,10 +28,6 @@ pub struct Control {
 /// `Control::probe_len`: the kernel's probe loop must run this many iterations after a step for
 /// the step to count (see `loop_budget_left` in `shaders/integrate.wgsl`).
 pub const PROBE_LEN: u32 = 2;
-
-/// `Control::whole_count` when the whole kernel's invocation `i` steps vehicle `i` (it holds every
-/// vehicle: no contact kernel).
-pub const EVERY_VEHICLE: u32 = u32::MAX;
 
 /// `Control::trace_vehicle` when no vehicle is traced.
 pub const NO_TRACE: u32 = u32::MAX;
