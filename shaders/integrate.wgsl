@@ -21,7 +21,9 @@ struct Control {
     // Trip count of the loop-budget probe (the host sets 2; a uniform, so no compiler can unroll
     // the probe away).
     probe_len: u32,
-    _pad0: u32,
+    // 1: the contact kernel lists the whole kernel's vehicles (`whole_list`) and the whole kernel
+    // steps only those; 0 (no contact kernel): invocation i steps vehicle i.
+    whole_listed: u32,
     _pad1: u32,
     _pad2: u32,
 }
@@ -72,6 +74,24 @@ struct Outcome32 {
 }
 
 @group(0) @binding(7) var<storage, read_write> outcomes: array<Outcome32>;
+
+// The vehicles the whole kernel steps in this dispatch, listed by the contact kernel just before:
+// element 0 counts them, element 1 + i is the i-th, in no fixed order (which invocation steps a
+// vehicle changes no bit of it). The whole kernel's lanes stay full: a SIMD driver runs a whole
+// kernel pass for every lane group with one vehicle of it. The host zeroes the count before each
+// contact pass.
+@group(0) @binding(8) var<storage, read_write> whole_list: array<atomic<u32>>;
+// The whole kernel's workgroup counts (x, y, z) for its indirect dispatch, written by the contact
+// kernel (the host sets (0, 1, 1) before each contact pass). The whole kernel's bind group holds a
+// stand-in buffer here: one buffer cannot be dispatch arguments and storage in one dispatch.
+@group(0) @binding(9) var<storage, read_write> whole_groups: array<atomic<u32>>;
+
+// Lists vehicle `vid` for this dispatch's whole kernel pass (the contact kernel only).
+fn list_for_whole_kernel(vid: u32) {
+    let slot = atomicAdd(&whole_list[0], 1u);
+    atomicStore(&whole_list[slot + 1u], vid);
+    atomicMax(&whole_groups[0], slot / WORKGROUP_SIZE + 1u);
+}
 
 fn outcome_of() -> Outcome32 {
     return Outcome32(st.ltr_max, st.roll_max, st.ay_max, st.lift_off_t, st.rollover_t,
@@ -202,7 +222,9 @@ fn hand_over(c: ptr<function, Counter>, k: u32) {
 // the vehicles in road contact — almost all steps of a sweep — with nothing else live in it, and
 // the whole kernel steps the others. A SIMD software driver (lavapipe) runs every branch of a
 // kernel under a lane mask and keeps in memory every private array some code indexes with a
-// variable, so the rare phases, left out, cost the contact steps nothing. A step that switches
+// variable, so the rare phases, left out, cost the contact steps nothing. The contact kernel lists
+// the whole kernel's vehicles for the same dispatch (`whole_list`), so the whole kernel's lanes are
+// all its own (the host dispatches it indirectly over the list). A step that switches
 // out of road contact is undone by the contact kernel and redone by the whole one, which keeps
 // the vehicle until it starts a step in road contact at least WHOLE_KERNEL_HOLD steps after the
 // switch and after its last step out of contact. Which kernel takes a step depends only on the
@@ -210,12 +232,24 @@ fn hand_over(c: ptr<function, Counter>, k: u32) {
 // kernel throughout (a trace, `ROLLSWEEP_GPU_CONTACT=off`) has `hold` = 0xffffffff.
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let vid = gid.x;
+    var vid = gid.x;
+    if !CONTACT_ONLY && control.whole_listed != 0u {
+        if gid.x >= atomicLoad(&whole_list[0]) {
+            return;
+        }
+        vid = atomicLoad(&whole_list[gid.x + 1u]);
+    }
     if vid >= arrayLength(&states) {
         return;
     }
     var c = counters[vid];
-    if c.done >= c.total || (c.mode == MODE_CONTACT) != CONTACT_ONLY {
+    if c.done >= c.total {
+        return;
+    }
+    if (c.mode == MODE_CONTACT) != CONTACT_ONLY {
+        if CONTACT_ONLY {
+            list_for_whole_kernel(vid);
+        }
         return;
     }
     let tracing = TRACING && vid == control.trace_vehicle;
@@ -286,4 +320,8 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     states[vid] = st;
     counters[vid] = c;
     outcomes[vid] = outcome_of();
+    if CONTACT_ONLY && c.mode == MODE_WHOLE && c.done < c.total {
+        // Handed over: the whole kernel goes on from here in this dispatch.
+        list_for_whole_kernel(vid);
+    }
 }

@@ -189,7 +189,7 @@ fn shared_structs_have_the_rust_layout_field_by_field() {
         &module,
         &layouter,
         "Control",
-        rust_layout!(Control; k_steps, trace_every, trace_vehicle, trace_capacity, probe_len, _pad0, _pad1, _pad2),
+        rust_layout!(Control; k_steps, trace_every, trace_vehicle, trace_capacity, probe_len, whole_listed, _pad1, _pad2),
     );
     check_struct(
         &module,

@@ -311,6 +311,8 @@ impl Gpu {
                     storage(5, true),
                     storage(6, false),
                     storage(7, false),
+                    storage(8, false),
+                    storage(9, false),
                 ],
             });
             let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {

@@ -381,11 +381,6 @@ impl Gpu {
             })
         };
         use wgpu::BufferUsages as U;
-        let control_buf = init(
-            "control",
-            bytemuck::bytes_of(control),
-            U::UNIFORM | U::COPY_DST,
-        );
         let params_buf = init("params", bytemuck::cast_slice(&pk.params), U::STORAGE);
         let states_buf = init(
             "states",
@@ -417,6 +412,38 @@ impl Gpu {
             bytemuck::cast_slice(&pk.outcomes),
             U::STORAGE | U::COPY_SRC,
         );
+        // The whole kernel's vehicles of a dispatch, listed by the contact kernel (count, then
+        // vehicle indices), its workgroup counts for the indirect dispatch, a stand-in for those
+        // in the whole kernel's bind group, and what the host resets the first two to before each
+        // contact pass (count 0; workgroups (0, 1, 1)).
+        let contact = kernels.len() > 1;
+        control.whole_listed = u32::from(contact);
+        let whole_list_buf = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("whole kernel's vehicles"),
+            size: ((n + 1) * 4) as u64,
+            usage: U::STORAGE | U::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let whole_groups_buf = init(
+            "whole kernel's workgroups",
+            bytemuck::cast_slice(&[0u32, 1, 1]),
+            U::STORAGE | U::INDIRECT | U::COPY_DST,
+        );
+        let stand_in_buf = init(
+            "whole kernel's stand-in workgroups",
+            bytemuck::cast_slice(&[0u32, 1, 1]),
+            U::STORAGE,
+        );
+        let reset_buf = init(
+            "whole list reset",
+            bytemuck::cast_slice(&[0u32, 1, 1]),
+            U::COPY_SRC,
+        );
+        let control_buf = init(
+            "control",
+            bytemuck::bytes_of(control),
+            U::UNIFORM | U::COPY_DST,
+        );
         let trace_buf = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("trace"),
             size: (trace_len * 4) as u64,
@@ -436,7 +463,8 @@ impl Gpu {
         let counters_read = staging("counters readback", counters_buf.size());
         let trace_read = tracing.then(|| staging("trace readback", trace_buf.size()));
 
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        let bind_group = |groups_binding: &wgpu::Buffer| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("rollsweep chunk"),
             layout: &self.layout,
             entries: &[
@@ -472,8 +500,19 @@ impl Gpu {
                     binding: 7,
                     resource: outcomes_buf.as_entire_binding(),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 8,
+                    resource: whole_list_buf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 9,
+                    resource: groups_binding.as_entire_binding(),
+                },
             ],
-        });
+        })
+        };
+        let contact_bind_group = bind_group(&whole_groups_buf);
+        let whole_bind_group = bind_group(&stand_in_buf);
         let groups = (n as u32).div_ceil(workgroup_size);
 
         let mut rounds = 0u32;
@@ -497,7 +536,24 @@ impl Gpu {
                 let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                     label: Some("integrate"),
                 });
-                {
+                if let [contact_kernel, whole_kernel] = kernels {
+                    // Each dispatch: the contact kernel over every vehicle, listing the whole
+                    // kernel's; then the whole kernel over that list only.
+                    for _ in 0..now {
+                        enc.copy_buffer_to_buffer(&reset_buf, 0, &whole_list_buf, 0, 4);
+                        enc.copy_buffer_to_buffer(&reset_buf, 0, &whole_groups_buf, 0, 12);
+                        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                            label: Some("integrate"),
+                            timestamp_writes: None,
+                        });
+                        pass.set_pipeline(contact_kernel);
+                        pass.set_bind_group(0, &contact_bind_group, &[]);
+                        pass.dispatch_workgroups(groups, 1, 1);
+                        pass.set_pipeline(whole_kernel);
+                        pass.set_bind_group(0, &whole_bind_group, &[]);
+                        pass.dispatch_workgroups_indirect(&whole_groups_buf, 0);
+                    }
+                } else {
                     let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
                         label: Some("integrate"),
                         timestamp_writes: None,
@@ -505,7 +561,7 @@ impl Gpu {
                     for _ in 0..now {
                         for kernel in kernels {
                             pass.set_pipeline(kernel);
-                            pass.set_bind_group(0, &bind_group, &[]);
+                            pass.set_bind_group(0, &whole_bind_group, &[]);
                             pass.dispatch_workgroups(groups, 1, 1);
                         }
                     }

@@ -20,7 +20,10 @@ pub struct Control {
     pub trace_capacity: u32,
     /// Trip count of the kernel's loop-budget probe ([`PROBE_LEN`]).
     pub probe_len: u32,
-    pub _pad0: u32,
+    /// 1: the contact kernel lists the whole kernel's vehicles of each dispatch (WGSL
+    /// `whole_list`, binding 8) and the whole kernel, dispatched indirectly over the list
+    /// (binding 9), steps only those; 0 (no contact kernel): invocation `i` steps vehicle `i`.
+    pub whole_listed: u32,
     pub _pad1: u32,
     pub _pad2: u32,
 }
@@ -61,9 +64,12 @@ pub struct Counter {
 pub const MODE_CONTACT: u32 = 0;
 /// `Counter::mode`: stepped by the whole kernel.
 pub const MODE_WHOLE: u32 = 1;
-/// Steps the whole kernel keeps a vehicle after a switch out of road contact, and after its last
-/// step out of road contact, before handing it back: a vehicle that lifts, lands and lifts again
-/// within this many steps stays with one kernel, so a hand-over never costs a round per step.
+/// `Counter::mode`: stepped by the lifted kernel (the pipelines with `LIFTED_ONLY`).
+pub const MODE_LIFTED: u32 = 2;
+/// Steps the whole kernel keeps a vehicle after a hand-over to it, after a phase switch, and after
+/// its last step in a phase neither other kernel takes, before handing it back: a vehicle that
+/// lifts, lands and lifts again within this many steps stays with one kernel, so a hand-over never
+/// costs a round per step.
 pub const WHOLE_KERNEL_HOLD: u32 = 64;
 
 impl Counter {
