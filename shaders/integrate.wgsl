@@ -21,16 +21,17 @@ struct Control {
     // Trip count of the loop-budget probe (the host sets 2; a uniform, so no compiler can unroll
     // the probe away).
     probe_len: u32,
-    // 1: the contact kernel lists the whole kernel's vehicles (`whole_list`) and the whole kernel
-    // steps only those; 0 (no contact kernel): invocation i steps vehicle i.
+    // 1: the contact kernel lists the other kernels' vehicles (`lists`) and those kernels step
+    // only their lists; 0 (no contact kernel): the whole kernel's invocation i steps vehicle i.
     whole_listed: u32,
-    _pad1: u32,
+    // 1: the lifted kernel runs (the whole kernel hands it lifted vehicles).
+    lifted_kernel: u32,
     _pad2: u32,
 }
 
 // Steps done and most steps to do (to t_end and the longest continuation), trace rows written,
 // and the steps to t_end (from there a decided run stops) of one vehicle. A finished vehicle has
-// `done = total`. `mode`: which kernel steps it (MODE_CONTACT, MODE_WHOLE); `hold`: the whole
+// `done = total`. `mode`: which kernel steps it (MODE_CONTACT, MODE_WHOLE, MODE_LIFTED); `hold`: the whole
 // kernel keeps it until that step; `handovers`: changes of kernel so far (`layout::Counter`).
 struct Counter {
     done: u32,
@@ -75,22 +76,33 @@ struct Outcome32 {
 
 @group(0) @binding(7) var<storage, read_write> outcomes: array<Outcome32>;
 
-// The vehicles the whole kernel steps in this dispatch, listed by the contact kernel just before:
-// element 0 counts them, element 1 + i is the i-th, in no fixed order (which invocation steps a
-// vehicle changes no bit of it). The whole kernel's lanes stay full: a SIMD driver runs a whole
-// kernel pass for every lane group with one vehicle of it. The host zeroes the count before each
-// contact pass.
-@group(0) @binding(8) var<storage, read_write> whole_list: array<atomic<u32>>;
-// The whole kernel's workgroup counts (x, y, z) for its indirect dispatch, written by the contact
-// kernel (the host sets (0, 1, 1) before each contact pass). The whole kernel's bind group holds a
-// stand-in buffer here: one buffer cannot be dispatch arguments and storage in one dispatch.
-@group(0) @binding(9) var<storage, read_write> whole_groups: array<atomic<u32>>;
+// The vehicles the lifted and the whole kernel step in this dispatch, listed by the kernels before
+// them (the contact kernel, then the lifted kernel for its hand-overs): element 0 counts the whole
+// kernel's, element 1 the lifted kernel's; the whole kernel's i-th is element 4 + i, the lifted
+// kernel's 4 + n + i (n vehicles in the chunk), in no fixed order (which invocation steps a vehicle
+// changes no bit of it). Their lanes stay full: a SIMD driver runs a kernel pass for every lane
+// group with one vehicle of it. The host zeroes the counts before each contact pass.
+@group(0) @binding(8) var<storage, read_write> lists: array<atomic<u32>>;
 
-// Lists vehicle `vid` for this dispatch's whole kernel pass (the contact kernel only).
-fn list_for_whole_kernel(vid: u32) {
-    let slot = atomicAdd(&whole_list[0], 1u);
-    atomicStore(&whole_list[slot + 1u], vid);
-    atomicMax(&whole_groups[0], slot / WORKGROUP_SIZE + 1u);
+const LIST_WHOLE: u32 = 0u;
+const LIST_LIFTED: u32 = 1u;
+
+// Lists vehicle `vid` for this dispatch's pass of the kernel of `mode` (MODE_WHOLE or MODE_LIFTED).
+fn list_for(mode: u32, vid: u32) {
+    let lifted = mode == MODE_LIFTED;
+    let slot = atomicAdd(&lists[select(LIST_WHOLE, LIST_LIFTED, lifted)], 1u);
+    atomicStore(&lists[4u + select(0u, arrayLength(&states), lifted) + slot], vid);
+}
+
+// This kernel's `Counter::mode`.
+fn own_mode() -> u32 {
+    if CONTACT_ONLY {
+        return MODE_CONTACT;
+    }
+    if LIFTED_ONLY {
+        return MODE_LIFTED;
+    }
+    return MODE_WHOLE;
 }
 
 fn outcome_of() -> Outcome32 {
@@ -205,39 +217,43 @@ fn loop_budget_left() -> bool {
 // mask, taken or not, so the untaken copy cost as much as the step itself).
 override TRACING: bool = false;
 
-// Gives the vehicle to the other kernel from step `k` on: the contact kernel's to the whole
-// kernel, which keeps it at least WHOLE_KERNEL_HOLD steps; the whole kernel's back.
+// Gives the vehicle to another kernel from step `k` on: the contact or the lifted kernel's to the
+// whole kernel, which keeps it at least WHOLE_KERNEL_HOLD steps; the whole kernel's back to the
+// kernel of its phase.
 fn hand_over(c: ptr<function, Counter>, k: u32) {
-    if CONTACT_ONLY {
+    if CONTACT_ONLY || LIFTED_ONLY {
         (*c).mode = MODE_WHOLE;
         (*c).hold = k + WHOLE_KERNEL_HOLD;
     } else {
-        (*c).mode = MODE_CONTACT;
+        (*c).mode = select(MODE_CONTACT, MODE_LIFTED, st_phase() == PHASE_LIFTED);
     }
     (*c).handovers = (*c).handovers + 1u;
 }
 
-// Two kernels share a batch (the host dispatches them in turn, the contact kernel first): the
-// contact kernel (`CONTACT_ONLY`, built from the module with every marked loop written out) steps
-// the vehicles in road contact — almost all steps of a sweep — with nothing else live in it, and
-// the whole kernel steps the others. A SIMD software driver (lavapipe) runs every branch of a
-// kernel under a lane mask and keeps in memory every private array some code indexes with a
-// variable, so the rare phases, left out, cost the contact steps nothing. The contact kernel lists
-// the whole kernel's vehicles for the same dispatch (`whole_list`), so the whole kernel's lanes are
-// all its own (the host dispatches it indirectly over the list). A step that switches
-// out of road contact is undone by the contact kernel and redone by the whole one, which keeps
-// the vehicle until it starts a step in road contact at least WHOLE_KERNEL_HOLD steps after the
-// switch and after its last step out of contact. Which kernel takes a step depends only on the
-// run's own states, never on dispatch or chunk boundaries. A vehicle the host gives the whole
-// kernel throughout (a trace, `ROLLSWEEP_GPU_CONTACT=off`) has `hold` = 0xffffffff.
+// Three kernels share a batch, dispatched in turn (contact, lifted, whole) in every dispatch: the
+// contact kernel (`CONTACT_ONLY`) steps the vehicles in road contact — almost all steps of a sweep
+// — and the lifted kernel (`LIFTED_ONLY`) those with one side lifted, each with nothing else live
+// in it (both built from the module with every marked loop written out); the whole kernel steps
+// the rest. A SIMD software driver (lavapipe) runs every branch of a kernel under a lane mask and
+// keeps in memory every private array some code indexes with a variable, so the phases left out
+// cost a kernel's steps nothing. A step that may switch out of the contact or the lifted phase is
+// undone by its kernel and redone by the whole one, which keeps the vehicle WHOLE_KERNEL_HOLD
+// steps after that, after every phase switch and after every step in a phase no other kernel
+// takes, then hands it back at the first step it starts in road contact or lifted. The contact
+// kernel lists the vehicles of the other two for the same dispatch, the lifted kernel its
+// hand-overs for the whole kernel (`lists`), so those kernels' lanes are all their own. Which
+// kernel takes a step depends only on the run's own states, never on dispatch or chunk
+// boundaries. A vehicle the host gives the whole kernel throughout (a trace,
+// `ROLLSWEEP_GPU_CONTACT=off`) has `hold` = 0xffffffff.
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     var vid = gid.x;
     if !CONTACT_ONLY && control.whole_listed != 0u {
-        if gid.x >= atomicLoad(&whole_list[0]) {
+        let list = select(LIST_WHOLE, LIST_LIFTED, LIFTED_ONLY);
+        if gid.x >= atomicLoad(&lists[list]) {
             return;
         }
-        vid = atomicLoad(&whole_list[gid.x + 1u]);
+        vid = atomicLoad(&lists[4u + select(0u, arrayLength(&states), LIFTED_ONLY) + gid.x]);
     }
     if vid >= arrayLength(&states) {
         return;
@@ -246,9 +262,9 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     if c.done >= c.total {
         return;
     }
-    if (c.mode == MODE_CONTACT) != CONTACT_ONLY {
+    if c.mode != own_mode() {
         if CONTACT_ONLY {
-            list_for_whole_kernel(vid);
+            list_for(c.mode, vid);
         }
         return;
     }
@@ -259,10 +275,20 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     let end = c.done + min(control.k_steps, c.total - c.done);
     let every = max(control.trace_every, 1u);
     for (var k = c.done; k < end; k++) {
-        let in_contact = st_phase() == PHASE_CONTACT;
-        if (CONTACT_ONLY && !in_contact) || (!CONTACT_ONLY && in_contact && k >= c.hold) {
-            // The other kernel's step (the contact kernel only ever holds vehicles in road
-            // contact; the check keeps it so).
+        let phase = st_phase();
+        let cheap = phase == PHASE_CONTACT
+            || (phase == PHASE_LIFTED && control.lifted_kernel != 0u);
+        var other: bool;
+        if CONTACT_ONLY {
+            other = phase != PHASE_CONTACT;
+        } else if LIFTED_ONLY {
+            other = phase != PHASE_LIFTED;
+        } else {
+            other = cheap && k >= c.hold;
+        }
+        if other {
+            // Another kernel's step (the contact and the lifted kernel only ever hold vehicles
+            // in their phase; the check keeps it so).
             hand_over(&c, k);
             break;
         }
@@ -294,9 +320,9 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
             }
             st = fin;
         }
-        if CONTACT_ONLY && HANDED_OVER {
-            // The step (or a trace's final-row evaluation) switches out of road contact: undone,
-            // the whole kernel's.
+        if (CONTACT_ONLY || LIFTED_ONLY) && HANDED_OVER {
+            // The step (or a trace's final-row evaluation) may switch out of the kernel's phase:
+            // undone, the whole kernel's.
             st = before;
             c.rows = rows_before;
             hand_over(&c, k);
@@ -308,8 +334,13 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
             c.rows = rows_before;
             break;
         }
-        if !CONTACT_ONLY && st_phase() != PHASE_CONTACT {
-            c.hold = max(c.hold, k + 1u + WHOLE_KERNEL_HOLD);
+        if !CONTACT_ONLY && !LIFTED_ONLY {
+            let now = st_phase();
+            if !(now == PHASE_CONTACT || (now == PHASE_LIFTED && control.lifted_kernel != 0u)) {
+                c.hold = max(c.hold, k + 1u + WHOLE_KERNEL_HOLD);
+            } else if now != phase {
+                c.hold = max(c.hold, k + WHOLE_KERNEL_HOLD);
+            }
         }
         c.done = k + 1u;
         if ends {
@@ -320,8 +351,9 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     states[vid] = st;
     counters[vid] = c;
     outcomes[vid] = outcome_of();
-    if CONTACT_ONLY && c.mode == MODE_WHOLE && c.done < c.total {
-        // Handed over: the whole kernel goes on from here in this dispatch.
-        list_for_whole_kernel(vid);
+    if (CONTACT_ONLY || LIFTED_ONLY) && c.mode != own_mode() && c.done < c.total {
+        // Handed over: the kernel of its mode goes on from here in this dispatch (the contact
+        // kernel's to the lifted kernel or the whole one, the lifted kernel's to the whole one).
+        list_for(c.mode, vid);
     }
 }

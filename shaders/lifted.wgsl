@@ -55,6 +55,7 @@ fn outer_tires(
     var cap = 0.0;
     var adhesion = 1.0;
     let n = axle_count();
+    // @unroll-lifted(AXLES)
     for (var i = 0u; i < n; i++) {
         let a = P.axles[i];
         let fz = nn * axle_share(i);
@@ -107,6 +108,7 @@ fn contact_point_y(y: Dyn, j: f32, k: u32) -> f32 {
 fn contact_offset(y: Dyn, j: f32, i: u32) -> f32 {
     var mean = 0.0;
     let n = axle_count();
+    // @unroll-lifted(AXLES)
     for (var k = 0u; k < n; k++) {
         mean = mean + axle_share(k) * contact_point_y(y, j, k);
     }
@@ -138,6 +140,7 @@ fn lifted_curb(y: Dyn, curb_v0: f32) -> LiftedCurb {
     }
     let hc = P.curb_height_m;
     let n = axle_count();
+    // @unroll-lifted(AXLES)
     for (var i = 0u; i < n; i++) {
         let a = P.axles[i];
         let ang = y[s_phiu(i)] + s * (st.pivot_alpha_touch - y[S_ALPHA]);
@@ -254,12 +257,14 @@ fn lifted_derivs(y: Dyn, delta1: f32, curb_v0: f32, aux: ptr<function, LiftedAux
     if stick {
         // The hinge force replaces the Magic-Formula sum; the difference spread by load share.
         let df = f_h - fy_sum;
+        // @unroll-lifted(AXLES)
         for (var i = 0u; i < n; i++) {
             mz = mz + P.axles[i].x_m * axle_share(i) * df;
         }
         fy_sum = f_h;
         alpha_dd = add_h;
         normal = n_h;
+        // @unroll-lifted(AXLES)
         for (var i = 0u; i < n; i++) {
             (*aux).fz_axle[i] = max(n_h, 0.0) * axle_share(i);
         }

@@ -25,6 +25,10 @@ override AXLES: u32 = 0u;
 // to leave road contact is handed to the whole kernel (false, the default) for that step.
 override CONTACT_ONLY: bool = false;
 
+// Whether this pipeline is the lifted kernel: only the one-side-lifted phase is live in it, and a
+// step that may switch out of it is handed to the whole kernel.
+override LIFTED_ONLY: bool = false;
+
 // `Params::axle_count`: the number of axles as an index bound (`n_axles as usize`; the scenario
 // layer keeps it within MAX_AXLES, the `min` only keeps a broken block inside the arrays).
 fn axle_count() -> u32 {

@@ -243,6 +243,15 @@ fn evaluate_contact(y: Dyn, delta1: f32, curb_v0: f32) -> Dyn {
     return dy;
 }
 
+// `evaluate` with one side lifted.
+fn evaluate_lifted(y: Dyn, delta1: f32, curb_v0: f32) -> Dyn {
+    var aux: LiftedAux;
+    let dy = lifted_derivs(y, delta1, curb_v0, &aux);
+    EV_LAUX = aux;
+    EV_CURB_V0 = curb_v0;
+    return dy;
+}
+
 // `evaluate`: the derivatives of the current phase at (t, y); keeps their by-products for
 // `record_evaluation`. The contact kernel (`CONTACT_ONLY`) runs in road contact only.
 fn evaluate(t: f32, y: Dyn) -> Dyn {
@@ -253,16 +262,15 @@ fn evaluate(t: f32, y: Dyn) -> Dyn {
     if CONTACT_ONLY {
         return evaluate_contact(y, delta1, curb_v0);
     }
+    if LIFTED_ONLY {
+        return evaluate_lifted(y, delta1, curb_v0);
+    }
     switch st_phase() {
         case PHASE_CONTACT: {
             return evaluate_contact(y, delta1, curb_v0);
         }
         case PHASE_LIFTED: {
-            var aux: LiftedAux;
-            let dy = lifted_derivs(y, delta1, curb_v0, &aux);
-            EV_LAUX = aux;
-            EV_CURB_V0 = curb_v0;
-            return dy;
+            return evaluate_lifted(y, delta1, curb_v0);
         }
         default: {
             var ay = 0.0;
@@ -298,6 +306,36 @@ fn record_contact(t: f32, y: Dyn, swa: f32) {
     record_common(t, y[S_PHI], wc + rv.alpha_d);
 }
 
+// The recording of a start-of-step evaluation with one side lifted.
+fn record_lifted(t: f32, y: Dyn, swa: f32) {
+    let aux = EV_LAUX;
+    st.swa = swa;
+    st.ay = aux.ay;
+    // All load on the pivot side: right side (s = +1) => LTR = +1.
+    st.ltr = st.pivot_side;
+    let n = axle_count();
+    // @unroll-lifted(AXLES)
+    for (var i = 0u; i < n; i++) {
+        if st.pivot_side > 0.0 {
+            st.fz[2u * i] = 0.0;
+            st.fz[2u * i + 1u] = aux.fz_axle[i];
+        } else {
+            st.fz[2u * i] = aux.fz_axle[i];
+            st.fz[2u * i + 1u] = 0.0;
+        }
+    }
+    store_curb_approach(aux.curb_depth, aux.curb_rate);
+    st._pad[0] = aux.normal; // `y_normal_store`
+    let wc = critical_roll_rate(
+        P.total_mass_kg,
+        st.pivot_inertia,
+        st.pivot_radius_m,
+        P.gravity_mps2,
+        y[S_ALPHA],
+    );
+    record_common(t, lifted_body_roll(y), wc + y[S_ALPHA_D]);
+}
+
 // The recording half of the Rust `evaluate` with `record`: the run's outcomes and trace fields
 // from the start-of-step evaluation at (t, y) (just made by `evaluate`). Kept out of the stage
 // loop of `step`, which runs it once (a SIMD software driver runs every branch of that loop on
@@ -308,36 +346,16 @@ fn record_evaluation(t: f32, y: Dyn) {
         record_contact(t, y, swa);
         return;
     }
+    if LIFTED_ONLY {
+        record_lifted(t, y, swa);
+        return;
+    }
     switch st_phase() {
         case PHASE_CONTACT: {
             record_contact(t, y, swa);
         }
         case PHASE_LIFTED: {
-            let aux = EV_LAUX;
-            st.swa = swa;
-            st.ay = aux.ay;
-            // All load on the pivot side: right side (s = +1) => LTR = +1.
-            st.ltr = st.pivot_side;
-            let n = axle_count();
-            for (var i = 0u; i < n; i++) {
-                if st.pivot_side > 0.0 {
-                    st.fz[2u * i] = 0.0;
-                    st.fz[2u * i + 1u] = aux.fz_axle[i];
-                } else {
-                    st.fz[2u * i] = aux.fz_axle[i];
-                    st.fz[2u * i + 1u] = 0.0;
-                }
-            }
-            store_curb_approach(aux.curb_depth, aux.curb_rate);
-            st._pad[0] = aux.normal; // `y_normal_store`
-            let wc = critical_roll_rate(
-                P.total_mass_kg,
-                st.pivot_inertia,
-                st.pivot_radius_m,
-                P.gravity_mps2,
-                y[S_ALPHA],
-            );
-            record_common(t, lifted_body_roll(y), wc + y[S_ALPHA_D]);
+            record_lifted(t, y, swa);
         }
         default: {
             let ay = EV_FB_AY;
@@ -614,6 +632,26 @@ fn mark_rolled(t: f32) {
     }
 }
 
+// Whether a lifted vehicle has tipped over (its switch to the free body, rolled).
+fn lifted_tipped(fixed_angle: bool) -> bool {
+    if fixed_angle {
+        return abs(lifted_body_roll(st.y)) >= P.rollover_angle_rad;
+    }
+    return st.y[S_ALPHA] <= 0.0;
+}
+
+// The lifted kernel's switch check (`LIFTED_ONLY`): whether `switch_lifted_or_airborne` may switch
+// a lifted vehicle at this step, from the start-of-step evaluation alone. Each of its cases counts
+// as a switch before its finer test — a take-off whose free body may not leave, a recording that
+// changed the curb approach speed — so a step it lets pass is one the whole kernel would not
+// switch either.
+fn lifted_switch_possible(fixed_angle: bool) -> bool {
+    let laux = EV_LAUX;
+    return lifted_tipped(fixed_angle) || EV_CURB_V0 != st.contact_v0[7]
+        || (laux.painleve > 0.0 && st.y[S_V] != 0.0) || st._pad[0] < 0.0
+        || (st.y[S_ALPHA] >= st.pivot_alpha_touch && st.y[S_ALPHA_D] > 0.0);
+}
+
 // The lifted and airborne cases of `switch_phase`, in the Rust order per phase, sharing one call
 // site of the lifted derivatives (the lifted phase's Painlevé check, the airborne phase's landing
 // check) and one of the free-body derivatives per order of use: a SIMD software driver (lavapipe)
@@ -624,14 +662,7 @@ fn switch_lifted_or_airborne(t: f32, fixed_angle: bool) -> bool {
     var f_wheel = 0.0;
     var saved: State;
     if lifted {
-        let roll = lifted_body_roll(st.y);
-        var tipped: bool;
-        if fixed_angle {
-            tipped = abs(roll) >= P.rollover_angle_rad;
-        } else {
-            tipped = st.y[S_ALPHA] <= 0.0;
-        }
-        if tipped {
+        if lifted_tipped(fixed_angle) {
             to_free_body_from_lifted();
             mark_rolled(t);
             return true;
@@ -893,6 +924,12 @@ fn step() {
                 HANDED_OVER = true;
                 return;
             }
+        } else if LIFTED_ONLY {
+            // The lifted kernel: so is any step that may switch out of the lifted phase.
+            if lifted_switch_possible(P.rollover_angle_rad > 0.0) {
+                HANDED_OVER = true;
+                return;
+            }
         } else if !switched {
             if switch_phase() {
                 // Evaluate again at the same time in the new phase (records again).
@@ -918,7 +955,7 @@ fn step() {
         st.status = f32(STATUS_DIVERGED);
         st.non_finite_t = st.t;
     }
-    if !CONTACT_ONLY && (st_phase() == PHASE_AIRBORNE || st_phase() == PHASE_ROLLED) {
+    if !CONTACT_ONLY && !LIFTED_ONLY && (st_phase() == PHASE_AIRBORNE || st_phase() == PHASE_ROLLED) {
         fb_update_contacts();
         record_ground_contacts();
     }

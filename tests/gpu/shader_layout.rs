@@ -189,7 +189,7 @@ fn shared_structs_have_the_rust_layout_field_by_field() {
         &module,
         &layouter,
         "Control",
-        rust_layout!(Control; k_steps, trace_every, trace_vehicle, trace_capacity, probe_len, whole_listed, _pad1, _pad2),
+        rust_layout!(Control; k_steps, trace_every, trace_vehicle, trace_capacity, probe_len, whole_listed, lifted_kernel, _pad2),
     );
     check_struct(
         &module,
@@ -472,6 +472,72 @@ fn the_contact_kernels_module_validates_and_writes_out_every_loop_of_the_road_co
             "{f}: no copy for axle {last}"
         );
     }
+}
+
+/// Written-out axle loops (the unroll guard for `axles`) in function `f` of `src`.
+fn written_out_loops(src: &str, f: &str, axles: usize) -> usize {
+    let (_, body) = src
+        .split_once(&format!("fn {f}("))
+        .unwrap_or_else(|| panic!("{f} in the module"));
+    let (body, _) = body.split_once("\n}\n").expect("its end");
+    body.matches(&format!("if AXLES != 0u && AXLES <= {axles}u {{"))
+        .count()
+}
+
+#[test]
+fn the_lifted_kernels_module_writes_out_the_lifted_phase_loops_and_the_contact_kernels_does_not() {
+    use rollsweep::backend::gpu::shader::{
+        shader_source_contact, shader_source_lifted, ParamsIn, UNROLL_LIFTED_MARKER,
+    };
+    // The lifted phase's loops: the outer tires' and the curb's axle loops, the load-weighted
+    // contact offset, the hinge's two, the recording's.
+    let lifted_loops = [
+        ("outer_tires", 1),
+        ("contact_offset", 1),
+        ("lifted_curb", 1),
+        ("lifted_derivs", 2),
+        ("record_lifted", 1),
+    ];
+    for axles in [2usize, MAX_AXLES] {
+        for params_in in [ParamsIn::Private, ParamsIn::Storage] {
+            let src = shader_source_lifted(params_in, axles as u32);
+            assert!(
+                !src.contains("@unroll"),
+                "a marker left in the lifted module"
+            );
+            let m = parse(&src, "the lifted kernel's module");
+            validate(&m, &src, "the lifted kernel's module");
+            assert!(src.contains("override LIFTED_ONLY: bool = false;"));
+            for (f, loops) in lifted_loops.iter().chain(&[("contact_derivs", 2)]) {
+                assert_eq!(
+                    written_out_loops(&src, f, axles),
+                    *loops,
+                    "{f}, {axles} axles"
+                );
+            }
+        }
+    }
+    // The contact kernel's module keeps them as loops (no dead copies for the driver to inline),
+    // and no marker of either kind is left in it or in the default module.
+    let contact = shader_source_contact();
+    for (f, _) in lifted_loops {
+        assert_eq!(
+            written_out_loops(&contact, f, MAX_AXLES),
+            0,
+            "{f} in the contact module"
+        );
+    }
+    for src in [contact, shader_source()] {
+        assert!(!src.contains(UNROLL_LIFTED_MARKER) && !src.contains("@unroll("));
+    }
+}
+
+#[test]
+fn the_workgroup_count_module_validates() {
+    let src = include_str!("../../shaders/groups.wgsl");
+    let m = parse(src, "shaders/groups.wgsl");
+    validate(&m, src, "shaders/groups.wgsl");
+    assert!(m.entry_points.iter().any(|e| e.name == "groups"));
 }
 
 #[test]

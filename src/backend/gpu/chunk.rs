@@ -66,9 +66,9 @@ const OUTCOME_BYTES: u64 = std::mem::size_of::<Outcome32>() as u64;
 
 /// Device memory of a chunk per vehicle, roads aside: parameters, state, counter and its staging
 /// copy, road entry, outcome fields and their staging copy (only outcomes are read back), and its
-/// slot in the whole kernel's list (4 B).
+/// slots in the lifted and the whole kernel's lists (8 B).
 pub const BYTES_PER_VEHICLE: u64 =
-    PARAMS_BYTES + STATE_BYTES + 2 * COUNTER_BYTES + ENTRY_BYTES + 2 * OUTCOME_BYTES + 4;
+    PARAMS_BYTES + STATE_BYTES + 2 * COUNTER_BYTES + ENTRY_BYTES + 2 * OUTCOME_BYTES + 8;
 
 /// [`BYTES_PER_VEHICLE`] plus the staging copy of the state, for a run that reads the whole
 /// final states back (`Gpu::run_states`).

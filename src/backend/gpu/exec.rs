@@ -18,6 +18,12 @@ use super::error::GpuError;
 use super::layout::{Control, Counter, Outcome32, NO_TRACE, PROBE_LEN};
 use super::shader::TRACE_ROW_LEN;
 
+/// Most axles of a vehicle the lifted kernel steps: its build grows with the axle count (its tire
+/// forces written out per axle at three loads), and for the 8-axle heavy-duty vehicle it took
+/// lavapipe 11–21 s more than the other two kernels together, longer than the lifted steps of a
+/// typical sweep gain; above this count the whole kernel steps the lifted vehicles.
+pub const LIFTED_KERNEL_MAX_AXLES: u32 = 4;
+
 /// What one chunk brings back.
 struct ChunkOut {
     /// The outcome fields of every vehicle (all that a sweep reads back).
@@ -206,9 +212,13 @@ impl Gpu {
         workgroup_size: u32,
         tracing: bool,
     ) -> Result<Vec<wgpu::ComputePipeline>, GpuError> {
-        let mut wanted = Vec::with_capacity(2);
+        // In dispatch order: each kernel lists the vehicles it hands over for the later ones.
+        let mut wanted = Vec::with_capacity(3);
         if self.has_contact_kernel() {
             wanted.push(Kernel::Contact);
+        }
+        if self.has_lifted_kernel() && (1..=LIFTED_KERNEL_MAX_AXLES).contains(&axles) {
+            wanted.push(Kernel::Lifted);
         }
         wanted.push(Kernel::Whole);
         std::thread::scope(|scope| {
@@ -412,33 +422,48 @@ impl Gpu {
             bytemuck::cast_slice(&pk.outcomes),
             U::STORAGE | U::COPY_SRC,
         );
-        // The whole kernel's vehicles of a dispatch, listed by the contact kernel (count, then
-        // vehicle indices), its workgroup counts for the indirect dispatch, a stand-in for those
-        // in the whole kernel's bind group, and what the host resets the first two to before each
-        // contact pass (count 0; workgroups (0, 1, 1)).
+        // The lifted and whole kernels' vehicles of a dispatch, listed by the kernels before them
+        // (two counts, two pads, then n slots for each list; the host zeroes the counts before
+        // each contact pass).
         let contact = kernels.len() > 1;
         control.whole_listed = u32::from(contact);
-        let whole_list_buf = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("whole kernel's vehicles"),
-            size: ((n + 1) * 4) as u64,
+        control.lifted_kernel = u32::from(kernels.len() > 2);
+        let lists_buf = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("lifted and whole kernels' vehicles"),
+            size: ((4 + 2 * n) * 4) as u64,
             usage: U::STORAGE | U::COPY_DST,
             mapped_at_creation: false,
         });
-        let whole_groups_buf = init(
-            "whole kernel's workgroups",
-            bytemuck::cast_slice(&[0u32, 1, 1]),
-            U::STORAGE | U::INDIRECT | U::COPY_DST,
-        );
-        let stand_in_buf = init(
-            "whole kernel's stand-in workgroups",
-            bytemuck::cast_slice(&[0u32, 1, 1]),
-            U::STORAGE,
-        );
-        let reset_buf = init(
-            "whole list reset",
-            bytemuck::cast_slice(&[0u32, 1, 1]),
-            U::COPY_SRC,
-        );
+        // Their indirect dispatches' workgroup counts, written from the lists' lengths by
+        // `shaders/groups.wgsl` (whole kernel's at byte 0, lifted kernel's at 12): a SIMD driver
+        // runs a lane group whose every invocation returns at once through the whole kernel body
+        // under an empty mask, so a direct dispatch over every vehicle cost as much as no list.
+        let groups_args = if contact {
+            let pipeline = self.groups_pipeline(workgroup_size)?;
+            let args = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("lifted and whole kernels' workgroups"),
+                size: 24,
+                usage: U::STORAGE | U::INDIRECT,
+                mapped_at_creation: false,
+            });
+            let bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("rollsweep workgroup counts"),
+                layout: &pipeline.get_bind_group_layout(0),
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: lists_buf.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: args.as_entire_binding(),
+                    },
+                ],
+            });
+            Some((pipeline, bg, args))
+        } else {
+            None
+        };
         let control_buf = init(
             "control",
             bytemuck::bytes_of(control),
@@ -463,8 +488,7 @@ impl Gpu {
         let counters_read = staging("counters readback", counters_buf.size());
         let trace_read = tracing.then(|| staging("trace readback", trace_buf.size()));
 
-        let bind_group = |groups_binding: &wgpu::Buffer| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("rollsweep chunk"),
             layout: &self.layout,
             entries: &[
@@ -502,17 +526,10 @@ impl Gpu {
                 },
                 wgpu::BindGroupEntry {
                     binding: 8,
-                    resource: whole_list_buf.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 9,
-                    resource: groups_binding.as_entire_binding(),
+                    resource: lists_buf.as_entire_binding(),
                 },
             ],
-        })
-        };
-        let contact_bind_group = bind_group(&whole_groups_buf);
-        let whole_bind_group = bind_group(&stand_in_buf);
+        });
         let groups = (n as u32).div_ceil(workgroup_size);
 
         let mut rounds = 0u32;
@@ -536,32 +553,39 @@ impl Gpu {
                 let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                     label: Some("integrate"),
                 });
-                if let [contact_kernel, whole_kernel] = kernels {
-                    // Each dispatch: the contact kernel over every vehicle, listing the whole
-                    // kernel's; then the whole kernel over that list only.
+                if let Some((groups_pipeline, groups_bind_group, args)) = &groups_args {
+                    // Each dispatch: the contact kernel over every vehicle, listing the others'
+                    // vehicles; then the lifted kernel and the whole kernel, each over its list
+                    // (its workgroups counted just before it).
+                    let (contact_kernel, rest) = kernels.split_first().expect("a kernel");
                     for _ in 0..now {
-                        enc.copy_buffer_to_buffer(&reset_buf, 0, &whole_list_buf, 0, 4);
-                        enc.copy_buffer_to_buffer(&reset_buf, 0, &whole_groups_buf, 0, 12);
+                        enc.clear_buffer(&lists_buf, 0, Some(8));
                         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
                             label: Some("integrate"),
                             timestamp_writes: None,
                         });
                         pass.set_pipeline(contact_kernel);
-                        pass.set_bind_group(0, &contact_bind_group, &[]);
+                        pass.set_bind_group(0, &bind_group, &[]);
                         pass.dispatch_workgroups(groups, 1, 1);
-                        pass.set_pipeline(whole_kernel);
-                        pass.set_bind_group(0, &whole_bind_group, &[]);
-                        pass.dispatch_workgroups_indirect(&whole_groups_buf, 0);
+                        for (k, kernel) in rest.iter().enumerate() {
+                            let whole = k + 1 == rest.len();
+                            pass.set_pipeline(groups_pipeline);
+                            pass.set_bind_group(0, groups_bind_group, &[]);
+                            pass.dispatch_workgroups(1, 1, 1);
+                            pass.set_pipeline(kernel);
+                            pass.set_bind_group(0, &bind_group, &[]);
+                            pass.dispatch_workgroups_indirect(args, if whole { 0 } else { 12 });
+                        }
                     }
                 } else {
                     let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
                         label: Some("integrate"),
                         timestamp_writes: None,
                     });
+                    pass.set_bind_group(0, &bind_group, &[]);
                     for _ in 0..now {
                         for kernel in kernels {
                             pass.set_pipeline(kernel);
-                            pass.set_bind_group(0, &whole_bind_group, &[]);
                             pass.dispatch_workgroups(groups, 1, 1);
                         }
                     }

@@ -20,11 +20,12 @@ pub struct Control {
     pub trace_capacity: u32,
     /// Trip count of the kernel's loop-budget probe ([`PROBE_LEN`]).
     pub probe_len: u32,
-    /// 1: the contact kernel lists the whole kernel's vehicles of each dispatch (WGSL
-    /// `whole_list`, binding 8) and the whole kernel, dispatched indirectly over the list
-    /// (binding 9), steps only those; 0 (no contact kernel): invocation `i` steps vehicle `i`.
+    /// 1: the contact kernel lists the lifted and the whole kernel's vehicles of each dispatch
+    /// (WGSL `lists`, binding 8) and those kernels step only theirs; 0 (no contact kernel): the
+    /// whole kernel's invocation `i` steps vehicle `i`.
     pub whole_listed: u32,
-    pub _pad1: u32,
+    /// 1: the lifted kernel runs (`LIFTED_ONLY`): the whole kernel hands it the lifted vehicles.
+    pub lifted_kernel: u32,
     pub _pad2: u32,
 }
 
@@ -70,7 +71,7 @@ pub const MODE_LIFTED: u32 = 2;
 /// its last step in a phase neither other kernel takes, before handing it back: a vehicle that
 /// lifts, lands and lifts again within this many steps stays with one kernel, so a hand-over never
 /// costs a round per step.
-pub const WHOLE_KERNEL_HOLD: u32 = 64;
+pub const WHOLE_KERNEL_HOLD: u32 = 2;
 
 impl Counter {
     /// The counter of a run of `total` steps at most, `base` to `t_end`; `contact_kernel`: the

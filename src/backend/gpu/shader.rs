@@ -13,7 +13,7 @@ use crate::model::params::{
 use crate::model::state::{phase, slot, status, N_DYN};
 use crate::model::tire::TIRE_COEFFS;
 
-use super::layout::{MODE_CONTACT, MODE_WHOLE, WHOLE_KERNEL_HOLD};
+use super::layout::{MODE_CONTACT, MODE_LIFTED, MODE_WHOLE, WHOLE_KERNEL_HOLD};
 
 /// Default invocations per workgroup of the `integrate` kernel (chosen by measurement on lavapipe,
 /// see the module docs of `backend::gpu`): the default of the WGSL `override WORKGROUP_SIZE` in
@@ -87,6 +87,7 @@ pub fn constants_header() -> String {
     u("TRACE_ROW_LEN", TRACE_ROW_LEN);
     u("MODE_CONTACT", MODE_CONTACT as usize);
     u("MODE_WHOLE", MODE_WHOLE as usize);
+    u("MODE_LIFTED", MODE_LIFTED as usize);
     u("WHOLE_KERNEL_HOLD", WHOLE_KERNEL_HOLD as usize);
     for (name, v) in [
         ("S_X", slot::X),
@@ -254,6 +255,12 @@ pub const UNROLL_AXLES: u32 = 4;
 /// (`BOUND` the axle count), `AXLES+1` (the axles and the sprung body) or `2*AXLES` (the axle
 /// sides).
 pub const UNROLL_MARKER: &str = "// @unroll(";
+
+/// The marker of a loop of the lifted phase: written out ([`UNROLL_MARKER`]) only in the lifted
+/// kernel's module ([`shader_source_lifted`]); every other module keeps it as a loop, so the
+/// contact kernel's module carries no written-out code of a phase it never runs (lavapipe
+/// inlines every function before it drops the dead ones: the copies cost its build time).
+pub const UNROLL_LIFTED_MARKER: &str = "// @unroll-lifted(";
 
 /// Why [`unroll_loops`] cannot expand a marked loop.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -451,9 +458,23 @@ pub fn shader_parts() -> Vec<(String, String)> {
 /// [`shader_parts`], with the marked loops written out for up to `axles` axles
 /// ([`unroll_loops_to`]).
 pub fn shader_parts_with(axles: Option<u32>) -> Vec<(String, String)> {
+    shader_parts_for(axles, false)
+}
+
+/// [`shader_parts_with`]; `lifted`: the lifted phase's marked loops ([`UNROLL_LIFTED_MARKER`])
+/// written out too, else kept as loops (their marker lines dropped).
+pub fn shader_parts_for(axles: Option<u32>, lifted: bool) -> Vec<(String, String)> {
     let mut parts = vec![("header (generated)".to_string(), constants_header())];
     for (name, text) in SHADER_FILES {
-        let text = unroll_loops_to(text, axles)
+        let text: String = if lifted && axles.is_some() {
+            text.replace(UNROLL_LIFTED_MARKER, UNROLL_MARKER)
+        } else {
+            text.lines()
+                .filter(|l| !l.trim().starts_with(UNROLL_LIFTED_MARKER))
+                .flat_map(|l| [l, "\n"])
+                .collect()
+        };
+        let text = unroll_loops_to(&text, axles)
             .unwrap_or_else(|e| panic!("shaders/{name}: a marked loop cannot be unrolled: {e}"));
         parts.push((format!("shaders/{name}"), text));
         if *name == "state.wgsl" {
@@ -488,10 +509,12 @@ pub fn shader_source_unrolled() -> String {
     concat_parts(&shader_parts_with(Some(UNROLL_AXLES)), usize::MAX)
 }
 
-/// The module the contact kernel's pipelines are built from (`CONTACT_ONLY`, see
-/// `shaders/integrate.wgsl`): the marked loops written out for every axle count up to
-/// [`MAX_AXLES`]. Only the road-contact code is live in those pipelines, so they build in
-/// seconds where the whole kernel written out for 8 axles took minutes.
+/// The contact kernel's module (`CONTACT_ONLY`, see `shaders/integrate.wgsl`) for any axle count:
+/// the marked loops written out for every axle count up to [`MAX_AXLES`] (the lifted phase's kept
+/// as loops). The pipelines are built from the same text written out for their own axle count
+/// (`shader_source_with(params_in, Some(axles))`, no copies for the driver to drop). Only the
+/// road-contact code is live in those pipelines, so they build in seconds where the whole kernel
+/// written out for 8 axles took minutes.
 pub fn shader_source_contact() -> String {
     concat_parts(&shader_parts_with(Some(MAX_AXLES as u32)), usize::MAX)
 }
@@ -560,7 +583,24 @@ pub fn params_in_storage(source: &str) -> Result<String, RewriteError> {
 /// The whole module with the parameters read from `params_in`, with the marked loops written out
 /// for up to `axles` axles.
 pub fn shader_source_with(params_in: ParamsIn, axles: Option<u32>) -> String {
-    let source = concat_parts(&shader_parts_with(axles), usize::MAX);
+    source_in(
+        params_in,
+        concat_parts(&shader_parts_with(axles), usize::MAX),
+    )
+}
+
+/// The lifted kernel's module (`LIFTED_ONLY`, see `shaders/integrate.wgsl`): with the parameters
+/// read from `params_in`, every marked loop written out for `axles` axles, the lifted phase's
+/// ([`UNROLL_LIFTED_MARKER`]) too.
+pub fn shader_source_lifted(params_in: ParamsIn, axles: u32) -> String {
+    source_in(
+        params_in,
+        concat_parts(&shader_parts_for(Some(axles), true), usize::MAX),
+    )
+}
+
+/// `source` with the parameters read from `params_in`.
+fn source_in(params_in: ParamsIn, source: String) -> String {
     match params_in {
         ParamsIn::Private => source,
         ParamsIn::Storage => params_in_storage(&source)
