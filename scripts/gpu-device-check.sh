@@ -38,10 +38,10 @@ cat "$OUT/machine.txt"
 
 if [ "$QUICK" = 1 ]; then
   SAMPLES_V=1; SAMPLES_RUN=1; VEH=64,256
-  SWEEP_VEH=256; SWEEP_WG=32,64; SWEEP_K=100,500; SWEEP_T=0.05
+  SWEEP_VEH=256; SWEEP_WG=32,64; SWEEP_K=100,500; SWEEP_T=0.05; CAR_T=0.2
 else
   SAMPLES_V=4; SAMPLES_RUN=100; VEH=1024,4096,16384
-  SWEEP_VEH=65536,262144; SWEEP_WG=32,64,128,256; SWEEP_K=250,1000,4000; SWEEP_T=0.5
+  SWEEP_VEH=65536,262144; SWEEP_WG=32,64,128,256; SWEEP_K=250,1000,4000; SWEEP_T=0.5; CAR_T=2
 fi
 S=scenarios/heavy_duty_study.toml
 rc=0
@@ -71,6 +71,15 @@ cat "$OUT/bench_params_storage.out"
 ROLLSWEEP_GPU_CONTACT=off step bench_whole_kernel "$BIN" bench --backend gpu \
   --vehicles "$SWEEP_VEH" --time "$SWEEP_T" --repeats 2
 cat "$OUT/bench_whole_kernel.out"
+# The car, whose runs lift a side within 2 s: the lifted kernel's rows, then the whole kernel
+# taking the lifted steps (ROLLSWEEP_GPU_LIFTED=off).
+C=scenarios/passenger_car_fishhook.toml
+step bench_car "$BIN" bench --backend gpu --scenario "$C" --vehicles "$SWEEP_VEH" \
+  --time "$CAR_T" --repeats 2
+cat "$OUT/bench_car.out"
+ROLLSWEEP_GPU_LIFTED=off step bench_car_no_lifted_kernel "$BIN" bench --backend gpu \
+  --scenario "$C" --vehicles "$SWEEP_VEH" --time "$CAR_T" --repeats 2
+cat "$OUT/bench_car_no_lifted_kernel.out"
 if [ "$QUICK" = 1 ]; then
   step run_cpu "$BIN" run "$S" --backend cpu --samples "$SAMPLES_RUN" --out "$OUT/run_cpu" --quiet
 fi
