@@ -336,7 +336,14 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
         if !CONTACT_ONLY && !LIFTED_ONLY {
             let now = st_phase();
-            if !(now == PHASE_CONTACT || (now == PHASE_LIFTED && control.lifted_kernel != 0u)) {
+            let taken = now == PHASE_CONTACT
+                || (now == PHASE_LIFTED && control.lifted_kernel != 0u);
+            // A lifted step that began with a negative pivot force (`_pad[0]`, recorded by the
+            // start-of-step evaluation) and did not take off: the lifted kernel would hand the
+            // next such step straight back, so the whole kernel keeps the vehicle while it lasts
+            // (else each hand-back would wait for the next dispatch, 2 steps a dispatch).
+            let force_off = now == PHASE_LIFTED && phase == PHASE_LIFTED && st._pad[0] < 0.0;
+            if !taken || force_off {
                 c.hold = max(c.hold, k + 1u + WHOLE_KERNEL_HOLD);
             } else if now != phase {
                 c.hold = max(c.hold, k + WHOLE_KERNEL_HOLD);
